@@ -1,0 +1,5 @@
+// act/core.hpp: everything in act::core (Eigen only).
+#pragma once
+#include <act/core/error.hpp>
+#include <act/core/frames.hpp>
+#include <act/core/skeleton.hpp>

@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package act needs to build, test, benchmark and plot.
+# Used by the README and by .ci/run alike: this is the one dependency list.
+set -euo pipefail
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+PKGS=(
+  build-essential cmake ninja-build pkg-config git
+  libeigen3-dev            # act::core
+  libopencv-dev            # act::perception, rendering (images, video, drawing)
+  libnlopt-cxx-dev         # act::optimisation
+  libcli11-dev             # apps: command lines
+  libbenchmark-dev         # bench/
+  gnuplot-nox              # plots in docs/
+  python3 python3-numpy python3-onnx   # perception test: builds a tiny OpenPose-layout ONNX model
+)
+missing=()
+for p in "${PKGS[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ "${#missing[@]}" -gt 0 ]; then
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+echo "act: all dependencies installed"

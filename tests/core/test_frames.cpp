@@ -1,0 +1,47 @@
+#include <act/core/frames.hpp>
+
+#include "check.hpp"
+
+namespace fr = act::frames;
+using V = Eigen::Vector3d;
+
+int main() {
+  const double pi = fr::pi<double>();
+  // ENU <-> NED: north stays north, up becomes -down, round trip is identity.
+  const V east{1, 0, 0}, north{0, 1, 0}, up{0, 0, 1};
+  ACT_CHECK((fr::enu_to_ned(north) - V(1, 0, 0)).norm() < 1e-15);
+  ACT_CHECK((fr::enu_to_ned(east) - V(0, 1, 0)).norm() < 1e-15);
+  ACT_CHECK((fr::enu_to_ned(up) - V(0, 0, -1)).norm() < 1e-15);
+  const V p{1.5, -2.25, 3.0};
+  ACT_CHECK((fr::ned_to_enu(fr::enu_to_ned(p)) - p).norm() < 1e-15);
+  // Yaw: facing east (ENU 0) is NED heading 90 deg; facing north (ENU 90) is heading 0.
+  ACT_CHECK_NEAR(fr::yaw_enu_to_ned(0.0), pi / 2, 1e-15);
+  ACT_CHECK_NEAR(fr::yaw_enu_to_ned(pi / 2), 0.0, 1e-15);
+  for (double y = -3.1; y < 3.1; y += 0.37) ACT_CHECK_NEAR(fr::yaw_ned_to_enu(fr::yaw_enu_to_ned(y)), y, 1e-12);
+  // wrap_angle lands in (-pi, pi].
+  ACT_CHECK_NEAR(fr::wrap_angle(3 * pi), pi, 1e-12);
+  ACT_CHECK_NEAR(fr::wrap_angle(-pi), pi, 1e-12);
+  ACT_CHECK_NEAR(fr::wrap_angle(2 * pi + 0.1), 0.1, 1e-12);
+  // CMU y-up -> ENU z-up, a proper rotation.
+  ACT_CHECK((fr::cmu_to_world(V(0, 1, 0)) - up).norm() < 1e-15);
+  const auto R = fr::cmu_to_world_rotation<double>();
+  ACT_CHECK_NEAR(R.determinant(), 1.0, 1e-15);
+  ACT_CHECK((R * p - fr::cmu_to_world(p)).norm() < 1e-15);
+  // Direction <-> yaw/pitch round trip; looking down is negative pitch.
+  double yaw, pitch;
+  fr::yaw_pitch_from_direction(V(1, 1, -std::sqrt(2.0)), yaw, pitch);
+  ACT_CHECK_NEAR(yaw, pi / 4, 1e-15);
+  ACT_CHECK_NEAR(pitch, -pi / 4, 1e-15);
+  ACT_CHECK((fr::direction_from_yaw_pitch(yaw, pitch) - V(1, 1, -std::sqrt(2.0)).normalized()).norm() < 1e-15);
+  // Camera optical frame: z forward, x right, y down, orthonormal and right-handed.
+  const auto Rc = fr::camera_to_world_rotation(0.3, -0.4);
+  ACT_CHECK(((Rc.transpose() * Rc) - Eigen::Matrix3d::Identity()).norm() < 1e-14);
+  ACT_CHECK_NEAR(Rc.determinant(), 1.0, 1e-14);
+  ACT_CHECK((Rc.col(2) - fr::direction_from_yaw_pitch(0.3, -0.4)).norm() < 1e-15);
+  const auto Rl = fr::camera_to_world_rotation(0.0, 0.0);  // looking east
+  ACT_CHECK((Rl.col(0) - V(0, -1, 0)).norm() < 1e-15);       // right = south
+  ACT_CHECK((Rl.col(1) - V(0, 0, -1)).norm() < 1e-15);       // down
+  // Body FLU at yaw 90 deg: forward is north.
+  ACT_CHECK((fr::body_to_world_rotation(pi / 2) * V(1, 0, 0) - north).norm() < 1e-15);
+  return act::test::finish();
+}

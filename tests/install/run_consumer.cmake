@@ -1,0 +1,20 @@
+# Installs act from ACT_BINARY_DIR into a fresh prefix under WORK_DIR, builds the
+# consumer project against it (nothing from the source tree on its paths) and runs it.
+file(REMOVE_RECURSE ${WORK_DIR})
+set(prefix ${WORK_DIR}/prefix)
+function(run)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "command failed (${rc}): ${ARGN}\n${out}\n${err}")
+  endif()
+  message(STATUS "${out}")
+endfunction()
+run(${CMAKE_COMMAND} --install ${ACT_BINARY_DIR} --prefix ${prefix})
+if(NOT EXISTS ${prefix}/lib/cmake/act/actConfig.cmake OR NOT EXISTS ${prefix}/lib/cmake/act/actConfigVersion.cmake)
+  message(FATAL_ERROR "install tree lacks actConfig.cmake / actConfigVersion.cmake")
+endif()
+run(${CMAKE_COMMAND} -S ${CONSUMER_SOURCE_DIR} -B ${WORK_DIR}/build -G ${GENERATOR}
+    -DCMAKE_CXX_COMPILER=${CXX} -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release)
+run(${CMAKE_COMMAND} --build ${WORK_DIR}/build)
+run(${WORK_DIR}/build/act_consumer)
+run(${WORK_DIR}/build/act_consumer_core_only)
