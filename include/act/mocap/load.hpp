@@ -1,0 +1,102 @@
+// act/mocap/load.hpp: one call from a clip file to act's 13-joint sequence in W
+// (ENU, z up, metres, seconds from 0), at the clip's native rate.
+//
+//   .amc  Acclaim motion; its skeleton is LoadOptions::asf, or found next to it by
+//         the CMU naming rule: NN_MM.amc -> NN.asf, name.amc / nameK.amc -> name.asf
+//         (charleston1.amc -> charleston.asf). AMC files do not store a rate; CMU
+//         captures at 120 Hz (mocap.cs.cmu.edu/info.php), the default amc_rate_hz.
+//   .bvh  Biovision hierarchy; rate = 1 / Frame Time; skeleton family from the joint
+//         names (act/mocap/bvh.hpp).
+// Throws ParseError (file, line, what was expected) for anything it cannot read.
+#pragma once
+
+#include <act/core/error.hpp>
+#include <act/core/skeleton.hpp>
+#include <act/mocap/amc.hpp>
+#include <act/mocap/asf.hpp>
+#include <act/mocap/bvh.hpp>
+#include <act/mocap/joint_mapping.hpp>
+
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <system_error>
+#include <vector>
+
+namespace act::mocap {
+
+struct LoadOptions {
+  std::filesystem::path asf;    ///< skeleton of an .amc; empty = found by the CMU naming rule
+  double amc_rate_hz = 120;     ///< AMC frame rate (CMU's capture rate)
+  double bvh_metres_per_unit = 0;  ///< BVH length unit; <= 0 = the skeleton family's (bvh.hpp)
+  NoseModel nose{};             ///< the nose offset from the head bone
+};
+
+enum class ClipFormat { Amc, Bvh };
+
+inline const char* to_string(ClipFormat f) noexcept { return f == ClipFormat::Amc ? "ASF/AMC" : "BVH"; }
+
+namespace detail {
+inline std::string lower_extension(const std::filesystem::path& p) {
+  std::string e = p.extension().string();
+  for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return e;
+}
+}  // namespace detail
+
+/// The format a file name says; ParseError for any other extension.
+inline ClipFormat clip_format(const std::filesystem::path& file) {
+  const std::string e = detail::lower_extension(file);
+  if (e == ".amc") return ClipFormat::Amc;
+  if (e == ".bvh") return ClipFormat::Bvh;
+  throw ParseError(file.string(), 0, "unknown clip format '" + e + "': expected .amc (with its .asf) or .bvh");
+}
+
+/// The ASF candidates for an AMC by the CMU naming rule, most specific first:
+/// "NN_MM.amc" -> "NN.asf"; "nameK.amc" -> "nameK.asf", then "name.asf" (digits stripped).
+inline std::vector<std::filesystem::path> asf_candidates(const std::filesystem::path& amc) {
+  std::vector<std::filesystem::path> out;
+  const std::filesystem::path dir = amc.parent_path();
+  const std::string stem = amc.stem().string();
+  const auto us = stem.find('_');
+  if (us != std::string::npos && us > 0) out.push_back(dir / (stem.substr(0, us) + ".asf"));
+  out.push_back(dir / (stem + ".asf"));
+  std::string s = stem;
+  while (!s.empty() && std::isdigit(static_cast<unsigned char>(s.back()))) s.pop_back();
+  if (!s.empty() && s != stem) out.push_back(dir / (s + ".asf"));
+  return out;
+}
+
+/// The ASF to use for an AMC (LoadOptions::asf or the naming rule). ParseError when none exists.
+inline std::filesystem::path find_asf(const std::filesystem::path& amc, const LoadOptions& opt = {}) {
+  if (!opt.asf.empty()) return opt.asf;
+  std::string tried;
+  for (const auto& c : asf_candidates(amc)) {
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(c, ec)) return c;
+    tried += (tried.empty() ? "" : ", ") + c.filename().string();
+  }
+  throw ParseError(amc.string(), 0, "no skeleton found: expected one of " + tried + " next to it (or LoadOptions::asf)");
+}
+
+/// Loads a clip as the 13-joint sequence in W at its native rate. See the file comment.
+inline SkeletonSequence<double> load_clip(const std::filesystem::path& file, const LoadOptions& opt = {}) {
+  if (!(opt.amc_rate_hz > 0) || !std::isfinite(opt.amc_rate_hz))
+    throw InvalidParameter("LoadOptions::amc_rate_hz", "must be positive and finite");
+  if (!std::isfinite(opt.bvh_metres_per_unit)) throw InvalidParameter("LoadOptions::bvh_metres_per_unit", "must be finite");
+  const ClipFormat fmt = clip_format(file);
+  if (fmt == ClipFormat::Amc) {
+    {
+      std::error_code ec;
+      if (!std::filesystem::is_regular_file(file, ec)) throw ParseError(file.string(), 0, "cannot open: no such regular file");
+    }
+    const AsfSkeleton skel = load_asf(find_asf(file, opt));
+    const AmcMotion motion = load_amc(file, skel);
+    return amc_to_sequence(skel, motion, opt.amc_rate_hz, opt.nose);
+  }
+  const BvhFile bvh = load_bvh(file);
+  return bvh_to_sequence(bvh, opt.bvh_metres_per_unit, opt.nose);
+}
+
+}  // namespace act::mocap
