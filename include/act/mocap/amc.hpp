@@ -129,7 +129,7 @@ inline AmcMotion parse_amc(std::string_view text, const std::string& source, con
       std::string names;
       for (Dof d : dofs) names += std::string(names.empty() ? "" : " ") + std::string(to_string(d));
       r.fail("bone '" + bone_name + "' has " + std::to_string(dofs.size()) + " dof (" + names + ") in " + skel.source +
-             ", expected " + std::to_string(dofs.size()) + " numbers, got " + std::to_string(f.size() - 1));
+             ", expected " + std::to_string(dofs.size()) + " value(s) after the bone name, got " + std::to_string(f.size() - 1));
     }
     int& s = seen[static_cast<std::size_t>(b + 1)];
     if (s) r.fail("bone '" + bone_name + "' listed twice in frame " + std::to_string(expected_number - 1));

@@ -315,12 +315,14 @@ inline AsfSkeleton parse_asf(std::string_view text, const std::string& source) {
       r.fail("data outside any ASF section: expected a ':keyword' line first");
     }
   }
-  if (!have_units) r.fail_at(0, "missing ':units' section (expected 'length' to convert to metres)");
-  if (!have_length) r.fail_at(0, "missing 'length' in ':units' (needed to convert to metres)");
-  if (!have_root) r.fail_at(0, "missing ':root' section");
-  if (!have_order) r.fail_at(0, "missing 'order' in ':root' (expected e.g. 'order TX TY TZ RX RY RZ')");
-  if (!have_bones || s.bones.empty()) r.fail_at(0, "missing ':bonedata' section (or it holds no bone)");
-  if (!have_hier) r.fail_at(0, "missing ':hierarchy' section");
+  // A missing section is reported at the last line: that is where it was looked for.
+  const std::size_t eof = r.line_number();
+  if (!have_units) r.fail_at(eof, "missing ':units' section (expected 'length' to convert to metres; file ends)");
+  if (!have_length) r.fail_at(eof, "missing 'length' in ':units' (needed to convert to metres; file ends)");
+  if (!have_root) r.fail_at(eof, "missing ':root' section (file ends)");
+  if (!have_order) r.fail_at(eof, "missing 'order' in ':root' (expected e.g. 'order TX TY TZ RX RY RZ'; file ends)");
+  if (!have_bones || s.bones.empty()) r.fail_at(eof, "missing ':bonedata' section or it holds no bone (file ends)");
+  if (!have_hier) r.fail_at(eof, "missing ':hierarchy' section (file ends)");
   // Each bone must be linked exactly once; build a parents-first order.
   for (std::size_t i = 0; i < s.bones.size(); ++i)
     if (linked.size() != s.bones.size() || !linked[i]) r.fail_at(s.bones[i].line, "bone '" + s.bones[i].name + "' is not linked in ':hierarchy'");
@@ -333,7 +335,7 @@ inline AsfSkeleton parse_asf(std::string_view text, const std::string& source) {
     s.order.push_back(b);
     for (int c : s.bones[static_cast<std::size_t>(b)].children) stack.push_back(c);
   }
-  if (s.order.size() != s.bones.size()) r.fail_at(0, "':hierarchy' has a cycle: expected a tree below the root");
+  if (s.order.size() != s.bones.size()) r.fail_at(eof, "':hierarchy' has a cycle: expected a tree below the root");
   for (const AsfBone& b : s.bones)
     if (!b.limits.empty() && b.limits.size() != b.dofs.size())
       r.fail_at(b.line, "bone '" + b.name + "': " + std::to_string(b.dofs.size()) + " dof but " +

@@ -54,6 +54,7 @@ struct BvhJoint {
 };
 
 /// A parsed BVH file. Rotation channels are stored in radians, positions in file units.
+/// Error messages count frames from 1, as AMC files do.
 struct BvhFile {
   std::string source;
   std::vector<BvhJoint> joints;  ///< parents precede children (file order)

@@ -64,7 +64,7 @@ inline std::vector<std::filesystem::path> asf_candidates(const std::filesystem::
   out.push_back(dir / (stem + ".asf"));
   std::string s = stem;
   while (!s.empty() && std::isdigit(static_cast<unsigned char>(s.back()))) s.pop_back();
-  if (!s.empty() && s != stem) out.push_back(dir / (s + ".asf"));
+  if (!s.empty() && s != stem && s.back() != '_') out.push_back(dir / (s + ".asf"));
   return out;
 }
 
