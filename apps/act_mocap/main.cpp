@@ -1,0 +1,139 @@
+// act_mocap: summary of a CMU clip (ASF/AMC or BVH) and CSV export of its 13-joint
+// sequence in W (ENU, z up, metres), at the native or a chosen rate.
+//
+//   act_mocap 60_01.amc                      summary (clip found in $ACT_MOCAP_DIR too)
+//   act_mocap 60_01.amc --csv out.csv --rate 30
+//   act_mocap 60_01.amc --frame-data pose.dat --at 5.0   one frame for gnuplot (docs/)
+#include <act/mocap/clip_stats.hpp>
+#include <act/mocap/load.hpp>
+#include <act/mocap/resample.hpp>
+
+#include <CLI/CLI.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path resolve_clip(const fs::path& clip) {
+  if (fs::exists(clip) || clip.is_absolute()) return clip;
+  if (const char* d = std::getenv("ACT_MOCAP_DIR"); d != nullptr && *d != '\0' && fs::exists(fs::path(d) / clip))
+    return fs::path(d) / clip;
+  return clip;  // load_clip reports it missing
+}
+
+bool write_csv(const act::SkeletonSequence<double>& s, const fs::path& file) {
+  std::FILE* f = std::fopen(file.string().c_str(), "w");
+  if (f == nullptr) return false;
+  std::fputs("time", f);
+  for (auto n : act::kJointNames) std::fprintf(f, ",%.*s_x,%.*s_y,%.*s_z", int(n.size()), n.data(), int(n.size()), n.data(), int(n.size()), n.data());
+  std::fputc('\n', f);
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    std::fprintf(f, "%.6f", s.times[i]);
+    for (int j = 0; j < act::kJointCount; ++j) {
+      if (!s.frames[i].valid.test(static_cast<std::size_t>(j))) {
+        std::fputs(",nan,nan,nan", f);
+        continue;
+      }
+      const auto p = s.frames[i].positions.col(j);
+      std::fprintf(f, ",%.6f,%.6f,%.6f", p.x(), p.y(), p.z());
+    }
+    std::fputc('\n', f);
+  }
+  return std::fclose(f) == 0;
+}
+
+/// One frame for gnuplot: index 0 = the 13 joints (x y z name), index 1 = the 12
+/// limbs (two points each, blank-line separated), index 2 = the hip path (x y 0).
+bool write_frame_data(const act::SkeletonSequence<double>& s, std::size_t i, const fs::path& file) {
+  std::FILE* f = std::fopen(file.string().c_str(), "w");
+  if (f == nullptr) return false;
+  const auto& fr = s.frames[i];
+  std::fprintf(f, "# frame %zu, t = %.4f s; x y z (W: ENU, z up, m) joint\n", i, s.times[i]);
+  for (int j = 0; j < act::kJointCount; ++j) {
+    const auto p = fr.positions.col(j);
+    const auto n = act::kJointNames[static_cast<std::size_t>(j)];
+    std::fprintf(f, "%.6f %.6f %.6f %.*s\n", p.x(), p.y(), p.z(), int(n.size()), n.data());
+  }
+  std::fputs("\n\n", f);
+  for (const act::Limb& l : act::kLimbs) {
+    const auto a = fr.position(l.a), b = fr.position(l.b);
+    std::fprintf(f, "%.6f %.6f %.6f\n%.6f %.6f %.6f\n\n", a.x(), a.y(), a.z(), b.x(), b.y(), b.z());
+  }
+  std::fputs("\n", f);
+  for (const auto& g : s.frames) {
+    const auto h = g.position(act::Joint::Hip);
+    std::fprintf(f, "%.6f %.6f 0\n", h.x(), h.y());
+  }
+  return std::fclose(f) == 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Summary and CSV export of a CMU MoCap clip as act's 13-joint skeleton (W: ENU, z up, metres)"};
+  std::string clip, asf, csv, frame_data;
+  double rate = 0, amc_rate = 120, at = 0;
+  app.add_option("clip,--clip", clip, ".amc (with its .asf) or .bvh; a bare name is also looked up in $ACT_MOCAP_DIR")->required();
+  app.add_option("--asf", asf, "skeleton for an .amc (default: NN_MM.amc -> NN.asf, nameK.amc -> name.asf)");
+  app.add_option("--amc-rate", amc_rate, "AMC frame rate in Hz (AMC files do not store it; CMU records at 120)")->check(CLI::PositiveNumber);
+  app.add_option("--csv", csv, "write the 13-joint sequence: time, then x y z per joint in act::Joint order, header row");
+  app.add_option("--rate", rate, "export at this rate in Hz, anti-aliased (act::mocap::resample); the summary is of the native clip")->check(CLI::PositiveNumber);
+  app.add_option("--frame-data", frame_data, "write one frame for gnuplot (joints, limbs, hip path); see docs/skeleton.md");
+  app.add_option("--at", at, "time in s of the --frame-data frame (nearest frame)")->check(CLI::NonNegativeNumber);
+  CLI11_PARSE(app, argc, argv);
+
+  act::mocap::LoadOptions opt;
+  opt.asf = asf;
+  opt.amc_rate_hz = amc_rate;
+  const fs::path path = resolve_clip(clip);
+  act::SkeletonSequence<double> seq, out;
+  std::string skeleton;
+  act::mocap::ClipFormat format{};
+  try {
+    format = act::mocap::clip_format(path);
+    if (format == act::mocap::ClipFormat::Amc) skeleton = act::mocap::find_asf(path, opt).string();
+    seq = act::mocap::load_clip(path, opt);
+    out = rate > 0 ? act::mocap::resample(seq, rate) : seq;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "act_mocap: %s\n", e.what());
+    return 1;
+  }
+  const act::mocap::ClipStats st = act::mocap::clip_stats(seq);
+  std::string never;
+  for (int j = 0; j < act::kJointCount; ++j)
+    if (st.never_valid.test(static_cast<std::size_t>(j))) never += std::string(never.empty() ? "" : " ") + std::string(act::kJointNames[static_cast<std::size_t>(j)]);
+  std::printf("clip           %s\n", path.string().c_str());
+  std::printf("format         %s%s%s\n", act::mocap::to_string(format), skeleton.empty() ? "" : ", skeleton ", skeleton.c_str());
+  std::printf("frames         %zu\n", st.frames);
+  std::printf("rate           %g Hz%s\n", seq.frame_rate_hz,
+              format == act::mocap::ClipFormat::Amc ? " (AMC: --amc-rate, CMU default 120)" : " (1 / BVH Frame Time)");
+  std::printf("duration       %.3f s\n", st.duration_s);
+  std::printf("stature        %.3f m (95th percentile of head top above the lower ankle)\n", st.stature_m);
+  std::printf("root speed     mean %.2f m/s, max %.2f m/s\n", st.mean_root_speed, st.max_root_speed);
+  std::printf("feet on floor  %.1f %% of frames (lower ankle within 0.15 m of z = 0)\n", 100 * st.feet_on_floor_fraction);
+  std::printf("never valid    %s\n", never.empty() ? "none" : never.c_str());
+  if (!csv.empty()) {
+    if (!write_csv(out, csv)) {
+      std::fprintf(stderr, "act_mocap: cannot write %s\n", csv.c_str());
+      return 1;
+    }
+    std::printf("wrote          %s (%zu rows at %g Hz%s)\n", csv.c_str(), out.size(), out.frame_rate_hz,
+                rate > 0 ? ", anti-aliased resampling" : "");
+  }
+  if (!frame_data.empty()) {
+    std::size_t i = 0;
+    while (i + 1 < out.size() && std::abs(out.times[i + 1] - at) < std::abs(out.times[i] - at)) ++i;
+    if (out.empty() || !write_frame_data(out, i, frame_data)) {
+      std::fprintf(stderr, "act_mocap: cannot write %s\n", frame_data.c_str());
+      return 1;
+    }
+    std::printf("wrote          %s (frame %zu, t = %.3f s)\n", frame_data.c_str(), i, out.times[i]);
+  }
+  return 0;
+}
