@@ -72,6 +72,17 @@ inline AmcMotion parse_amc(std::string_view text, const std::string& source, con
   std::size_t bones_with_dof = 0;
   for (int o : layout.offset) bones_with_dof += o >= 0 ? 1 : 0;
 
+  // Reserve for the frame count the line count implies (one number line + one line
+  // per bone with dof), so the value table is not regrown and copied while parsing.
+  {
+    const std::size_t lines = static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')) + 1;
+    m.values.reserve((lines / (bones_with_dof + 2) + 2) * m.values_per_frame);
+    m.frame_lines.reserve(lines / (bones_with_dof + 2) + 2);
+  }
+  // Bones come in the same order in every frame: predict the next one from the
+  // previous frame before falling back to the name table.
+  std::vector<int> order_seen;
+  std::size_t order_pos = 0;
   bool degrees = skel.degrees;
   std::vector<std::string_view> f;
   std::string_view line;
@@ -116,28 +127,42 @@ inline AmcMotion parse_amc(std::string_view text, const std::string& source, con
       m.values.resize(m.values.size() + m.values_per_frame, 0.0);
       std::fill(seen.begin(), seen.end(), 0);
       listed = 0;
+      order_pos = 0;
       continue;
     }
     if (m.frame_lines.empty()) r.fail("expected a frame number line before bone values, got '" + std::string(f[0]) + "'");
-    auto it = by_name.find(f[0]);
-    if (it == by_name.end()) r.fail("unknown bone '" + std::string(f[0]) + "' (not in skeleton " + skel.source + ")");
-    const int b = it->second;
+    int b = -2;
+    if (order_pos < order_seen.size()) {
+      const int guess = order_seen[order_pos];
+      if (f[0] == (guess < 0 ? std::string_view("root") : std::string_view(skel.bones[static_cast<std::size_t>(guess)].name))) b = guess;
+    }
+    if (b == -2) {
+      auto it = by_name.find(f[0]);
+      if (it == by_name.end()) r.fail("unknown bone '" + std::string(f[0]) + "' (not in skeleton " + skel.source + ")");
+      b = it->second;
+      if (order_pos < order_seen.size()) order_seen[order_pos] = b;
+      else order_seen.push_back(b);
+    }
+    ++order_pos;
     const std::vector<Dof>& dofs = b < 0 ? skel.root_order : skel.bones[static_cast<std::size_t>(b)].dofs;
-    const std::string bone_name = b < 0 ? "root" : skel.bones[static_cast<std::size_t>(b)].name;
-    if (dofs.empty()) r.fail("bone '" + bone_name + "' has no dof in " + skel.source + ", expected no values line for it");
+    const std::string_view bone_name = b < 0 ? std::string_view("root") : std::string_view(skel.bones[static_cast<std::size_t>(b)].name);
+    if (dofs.empty()) r.fail("bone '" + std::string(bone_name) + "' has no dof in " + skel.source + ", expected no values line for it");
     if (f.size() - 1 != dofs.size()) {
       std::string names;
       for (Dof d : dofs) names += std::string(names.empty() ? "" : " ") + std::string(to_string(d));
-      r.fail("bone '" + bone_name + "' has " + std::to_string(dofs.size()) + " dof (" + names + ") in " + skel.source +
+      r.fail("bone '" + std::string(bone_name) + "' has " + std::to_string(dofs.size()) + " dof (" + names + ") in " + skel.source +
              ", expected " + std::to_string(dofs.size()) + " value(s) after the bone name, got " + std::to_string(f.size() - 1));
     }
     int& s = seen[static_cast<std::size_t>(b + 1)];
-    if (s) r.fail("bone '" + bone_name + "' listed twice in frame " + std::to_string(expected_number - 1));
+    if (s) r.fail("bone '" + std::string(bone_name) + "' listed twice in frame " + std::to_string(expected_number - 1));
     s = 1;
     ++listed;
     double* row = m.values.data() + (m.frames() - 1) * m.values_per_frame + (b < 0 ? 0 : layout.offset[static_cast<std::size_t>(b)]);
     for (std::size_t k = 0; k < dofs.size(); ++k) {
-      const double v = r.to_double(f[k + 1], "a number for " + bone_name + " " + std::string(to_string(dofs[k])));
+      double v = 0;
+      if (!TextReader::parse_double(f[k + 1], v))  // the message is built only on failure
+        r.fail("expected a number for " + std::string(bone_name) + " " + std::string(to_string(dofs[k])) + ", got '" +
+               std::string(f[k + 1]) + "'");
       row[k] = is_rotation(dofs[k]) ? v * to_rad : v;
     }
   }
@@ -174,6 +199,16 @@ class AsfKinematics {
       vec_[i] = s.bones[i].direction * s.bones[i].length;
     }
     c_root_ = detail::euler_rotation(s.root_orientation, s.root_axis);
+    active_.assign(n, 1);
+  }
+
+  /// Restricts compute() to these bones and their ancestors (the others keep stale
+  /// values): the 13-joint map needs 21 of CMU's 31 bones. Unknown indices are ignored.
+  void restrict_to(const std::vector<std::size_t>& bones) {
+    std::fill(active_.begin(), active_.end(), 0);
+    for (std::size_t b : bones)
+      for (int i = b < active_.size() ? static_cast<int>(b) : -1; i >= 0; i = skel_.bones[static_cast<std::size_t>(i)].parent)
+        active_[static_cast<std::size_t>(i)] = 1;
   }
 
   const AsfSkeleton& skeleton() const noexcept { return skel_; }
@@ -195,12 +230,13 @@ class AsfKinematics {
     pose.root_rotation = c_root_ * m_root * c_root_.transpose();
     for (int bi : skel_.order) {
       const std::size_t b = static_cast<std::size_t>(bi);
+      if (!active_[b]) continue;
       const AsfBone& bone = skel_.bones[b];
       Eigen::Matrix3d m = Eigen::Matrix3d::Identity();
       if (layout_.offset[b] >= 0) {
         const double* v = row + layout_.offset[b];
         for (std::size_t k = 0; k < bone.dofs.size(); ++k)
-          m = Eigen::AngleAxisd(v[k], Eigen::Vector3d::Unit(axis_of(bone.dofs[k]))).toRotationMatrix() * m;
+          m = detail::axis_rotation(axis_of(bone.dofs[k]), v[k]) * m;
       }
       const bool from_root = bone.parent < 0;
       const Eigen::Matrix3d& gp = from_root ? pose.root_rotation : pose.rotation[static_cast<std::size_t>(bone.parent)];
@@ -216,6 +252,7 @@ class AsfKinematics {
   std::vector<Eigen::Matrix3d> c_, c_inv_;
   std::vector<Eigen::Vector3d> vec_;
   Eigen::Matrix3d c_root_ = Eigen::Matrix3d::Identity();
+  std::vector<char> active_;
 };
 
 /// Which CMU bone gives each of the 13 joints (docs/skeleton.md):
@@ -237,6 +274,9 @@ class AsfJointMap {
     rtib_ = need(s, "rtibia");
     nose_ = detail::nose_rest_offset(nose, m_per_unit_);
   }
+
+  /// The bones map() reads (for AsfKinematics::restrict_to).
+  std::vector<std::size_t> bones() const { return {head_, lhum_, rhum_, lrad_, rrad_, lfem_, rfem_, ltib_, rtib_}; }
 
   /// Joint positions in W (ENU, z up, metres). A joint is valid when finite.
   SkeletonFrame<double> map(const AsfPose& p) const {
@@ -274,8 +314,9 @@ class AsfJointMap {
 /// The 13-joint sequence of an AMC motion, timed at `rate_hz` from t = 0.
 inline SkeletonSequence<double> amc_to_sequence(const AsfSkeleton& s, const AmcMotion& m, double rate_hz,
                                                 const NoseModel& nose = {}) {
-  const AsfKinematics fk(s);
+  AsfKinematics fk(s);
   const AsfJointMap map(s, nose);
+  fk.restrict_to(map.bones());
   SkeletonSequence<double> seq;
   seq.frame_rate_hz = rate_hz;
   seq.times.reserve(m.frames());

@@ -69,12 +69,25 @@ inline bool parse_axis_order(std::string_view s, std::array<int, 3>& order) noex
   return true;
 }
 
+/// Rotation by `angle` (radians) about coordinate axis 0, 1 or 2 (x, y, z); the
+/// elementary matrix, cheaper than a general angle-axis conversion.
+inline Eigen::Matrix3d axis_rotation(int axis, double angle) {
+  const double c = std::cos(angle), s = std::sin(angle);
+  Eigen::Matrix3d R;
+  switch (axis) {
+    case 0: R << 1, 0, 0, 0, c, -s, 0, s, c; break;
+    case 1: R << c, 0, s, 0, 1, 0, -s, 0, c; break;
+    default: R << c, -s, 0, s, c, 0, 0, 0, 1; break;
+  }
+  return R;
+}
+
 /// Rotation for Euler angles (radians, angle[i] about axis i) applied in `order`,
 /// first listed first: "XYZ" -> Rz * Ry * Rx (column vectors). This is the
 /// Acclaim/CMU convention for `axis` and for the AMC dof angles.
 inline Eigen::Matrix3d euler_rotation(const Eigen::Vector3d& angle, const std::array<int, 3>& order) {
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
-  for (int a : order) R = Eigen::AngleAxisd(angle[a], Eigen::Vector3d::Unit(a)).toRotationMatrix() * R;
+  for (int a : order) R = axis_rotation(a, angle[a]) * R;
   return R;
 }
 

@@ -18,6 +18,7 @@
 
 #include <act/core/error.hpp>
 #include <act/core/skeleton.hpp>
+#include <act/mocap/asf.hpp>  // detail::axis_rotation
 #include <act/mocap/joint_mapping.hpp>
 #include <act/mocap/text_reader.hpp>
 
@@ -275,12 +276,17 @@ struct BvhPose {
   std::vector<Eigen::Vector3d> end_site;   ///< end site (origin when the joint has none)
 };
 
-inline void bvh_forward_kinematics(const BvhFile& f, const double* row, BvhPose& pose) {
+/// Forward kinematics of one frame row. `active` (optional, one flag per joint,
+/// parents included) limits the work to the joints a caller reads; the others keep
+/// stale values.
+inline void bvh_forward_kinematics(const BvhFile& f, const double* row, BvhPose& pose,
+                                   const std::vector<char>* active = nullptr) {
   const std::size_t n = f.joints.size();
   pose.position.resize(n);
   pose.rotation.resize(n);
   pose.end_site.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
+    if (active != nullptr && !(*active)[i]) continue;
     const BvhJoint& j = f.joints[i];
     Eigen::Vector3d t = j.offset;
     Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
@@ -288,7 +294,7 @@ inline void bvh_forward_kinematics(const BvhFile& f, const double* row, BvhPose&
       const double v = row[j.first_channel + k];
       const int c = static_cast<int>(j.channels[k]);
       if (c < 3) t[c] += v;
-      else R = R * Eigen::AngleAxisd(v, Eigen::Vector3d::Unit(c - 3)).toRotationMatrix();
+      else R = R * detail::axis_rotation(c - 3, v);
     }
     if (j.parent < 0) {
       pose.position[i] = t;
@@ -379,6 +385,14 @@ class BvhJointMap {
   }
 
   BvhFamily family() const noexcept { return family_; }
+
+  /// The joints map() reads and their ancestors, for bvh_forward_kinematics.
+  std::vector<char> active_joints(const BvhFile& f) const {
+    std::vector<char> a(f.joints.size(), 0);
+    for (std::size_t k : idx_)
+      for (int i = static_cast<int>(k); i >= 0; i = f.joints[static_cast<std::size_t>(i)].parent) a[static_cast<std::size_t>(i)] = 1;
+    return a;
+  }
   double metres_per_unit() const noexcept { return m_per_unit_; }
 
   SkeletonFrame<double> map(const BvhPose& p) const {
@@ -406,8 +420,9 @@ inline SkeletonSequence<double> bvh_to_sequence(const BvhFile& f, double metres_
   seq.times.reserve(f.frames());
   seq.frames.reserve(f.frames());
   BvhPose pose;
+  const std::vector<char> active = map.active_joints(f);
   for (std::size_t i = 0; i < f.frames(); ++i) {
-    bvh_forward_kinematics(f, f.row(i), pose);
+    bvh_forward_kinematics(f, f.row(i), pose, &active);
     seq.push_back(static_cast<double>(i) / seq.frame_rate_hz, map.map(pose));  // the snapped rate: no drift
   }
   return seq;
