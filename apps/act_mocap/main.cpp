@@ -49,7 +49,7 @@ bool write_csv(const act::SkeletonSequence<double>& s, const fs::path& file) {
 }
 
 /// One frame for gnuplot: index 0 = the 13 joints (x y z name), index 1 = the 12
-/// limbs (two points each, blank-line separated), index 2 = the hip path (x y 0).
+/// limbs (x1 y1 z1 x2 y2 z2 per line), index 2 = the clip's hip path (x y 0).
 bool write_frame_data(const act::SkeletonSequence<double>& s, std::size_t i, const fs::path& file) {
   std::FILE* f = std::fopen(file.string().c_str(), "w");
   if (f == nullptr) return false;
@@ -63,9 +63,9 @@ bool write_frame_data(const act::SkeletonSequence<double>& s, std::size_t i, con
   std::fputs("\n\n", f);
   for (const act::Limb& l : act::kLimbs) {
     const auto a = fr.position(l.a), b = fr.position(l.b);
-    std::fprintf(f, "%.6f %.6f %.6f\n%.6f %.6f %.6f\n\n", a.x(), a.y(), a.z(), b.x(), b.y(), b.z());
+    std::fprintf(f, "%.6f %.6f %.6f %.6f %.6f %.6f\n", a.x(), a.y(), a.z(), b.x(), b.y(), b.z());
   }
-  std::fputs("\n", f);
+  std::fputs("\n\n", f);
   for (const auto& g : s.frames) {
     const auto h = g.position(act::Joint::Hip);
     std::fprintf(f, "%.6f %.6f 0\n", h.x(), h.y());
