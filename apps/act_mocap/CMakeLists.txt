@@ -1,7 +1,7 @@
 find_package(CLI11 CONFIG REQUIRED)
 add_executable(act_mocap main.cpp)
 target_link_libraries(act_mocap PRIVATE act::core CLI11::CLI11 act_warnings)
-install(TARGETS act_mocap RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS act_mocap RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} OPTIONAL)
 
 if(ACT_BUILD_TESTS)
   if(ACT_MOCAP_DIR)
