@@ -3,10 +3,12 @@
 #include <act/mocap/clip_sets.hpp>
 #include <act/mocap/clip_stats.hpp>
 #include <act/mocap/load.hpp>
+#include <act/mocap/resample.hpp>
 
 #include "check.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -83,6 +85,28 @@ int main() {
     for (const auto& sg : seg) ACT_CHECK(length_spread(s, sg[0], sg[1]) < 1e-3);
     // Feet near the floor (z = 0 of the capture) in most frames.
     ACT_CHECK(st.feet_on_floor_fraction > 0.6);
+    // Resampled to 25 Hz: the right frames and times, all valid, and where an output
+    // time falls on an input frame (every 5th output) the filter moved no joint by more
+    // than the content above the pass band it removes: measured 0.1-1.5 cm for the
+    // walks and runs, 2.6 cm for 60_01 (fast hand turns), 3.9 cm for the backflip.
+    {
+      const auto r = act::mocap::resample(s, 25.0);
+      ACT_CHECK(r.size() == static_cast<std::size_t>(std::floor(s.duration() * 25 + 1e-9)) + 1);
+      double worst = 0;
+      bool valid = true;
+      for (std::size_t k = 0; k < r.size(); ++k) {
+        valid = valid && r.frames[k].all_valid();
+        if (k % 5 != 0) continue;
+        const std::size_t i = k / 5 * 24;
+        ACT_CHECK_NEAR(r.times[k], s.times[i], 1e-9);
+        worst = std::max(worst, (r.frames[k].positions - s.frames[i].positions).colwise().norm().maxCoeff());
+      }
+      ACT_CHECK(valid);
+      std::printf("%-18s resampled to 25 Hz: %zu frames, max joint change at coinciding times %.4f m\n", name.c_str(),
+                  r.size(), worst);
+      ACT_CHECK(worst < 0.05);
+      if (contains(name, act::mocap::kWalkClips) || contains(name, act::mocap::kRunClips)) ACT_CHECK(worst < 0.02);
+    }
     if (contains(name, act::mocap::kWalkClips)) {
       ++walks;
       ACT_CHECK(st.mean_root_speed > 0.3 && st.mean_root_speed < 2.0);

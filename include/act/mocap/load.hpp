@@ -30,7 +30,7 @@ struct LoadOptions {
   std::filesystem::path asf;    ///< skeleton of an .amc; empty = found by the CMU naming rule
   double amc_rate_hz = 120;     ///< AMC frame rate (CMU's capture rate)
   double bvh_metres_per_unit = 0;  ///< BVH length unit; <= 0 = the skeleton family's (bvh.hpp)
-  NoseModel nose{};             ///< the nose offset from the head bone
+  NoseModel nose{};             ///< nose offset from the head end (ASF/AMC, cgspeed BVH; the template uses its eyes)
 };
 
 enum class ClipFormat { Amc, Bvh };
