@@ -30,7 +30,7 @@ struct LoadOptions {
   std::filesystem::path asf;    ///< skeleton of an .amc; empty = found by the CMU naming rule
   double amc_rate_hz = 120;     ///< AMC frame rate (CMU's capture rate)
   double bvh_metres_per_unit = 0;  ///< BVH length unit; <= 0 = the skeleton family's (bvh.hpp)
-  NoseModel nose{};             ///< the nose offset from the head bone
+  NoseModel nose{};             ///< nose offset from the head end (ASF/AMC, cgspeed BVH; the template uses its eyes)
 };
 
 enum class ClipFormat { Amc, Bvh };
@@ -64,7 +64,7 @@ inline std::vector<std::filesystem::path> asf_candidates(const std::filesystem::
   out.push_back(dir / (stem + ".asf"));
   std::string s = stem;
   while (!s.empty() && std::isdigit(static_cast<unsigned char>(s.back()))) s.pop_back();
-  if (!s.empty() && s != stem) out.push_back(dir / (s + ".asf"));
+  if (!s.empty() && s != stem && s.back() != '_') out.push_back(dir / (s + ".asf"));
   return out;
 }
 
