@@ -1,0 +1,217 @@
+// One refine + predict update for all 13 joints (paper Table I: 39.68 ms per frame on a
+// Jetson TX2 for skeleton refinement; target here < 2 us median on one core), against a
+// naive per-coordinate solve measured in the same run.
+//
+// Each timed call is one camera frame: model at t, vote, push the refined pose, predict
+// t + dt (what the planner needs). Latencies are taken per call with steady_clock and
+// reported as median_ns / p99_ns counters (run pinned: taskset -c 1 ...).
+#include <act/refinement.hpp>
+
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <random>
+#include <vector>
+
+namespace {
+
+using Frame = act::SkeletonFrame<double>;
+constexpr double kDt = 1.0 / 30.0;
+
+// 20 s of a noisy walking skeleton with occasional gross outliers and missing joints.
+const std::vector<Frame>& frames() {
+  static const std::vector<Frame> f = [] {
+    std::mt19937 rng(3);
+    std::normal_distribution<double> n(0, 0.03);
+    std::uniform_real_distribution<double> u(0, 1);
+    std::vector<Frame> out;
+    for (int k = 0; k < 600; ++k) {
+      const double t = k * kDt;
+      Frame fr;
+      for (int j = 0; j < act::kJointCount; ++j) {
+        const double swing = j >= 5 ? 0.3 * std::sin(6 * t + j) : 0.0;
+        Eigen::Vector3d p{1.2 * t + swing + n(rng), 0.05 * j + n(rng), 0.12 * (13 - j) + n(rng)};
+        if (j >= 5 && u(rng) < 0.03) p.x() += 1.0;
+        if (u(rng) < 0.01) continue;  // missed joint
+        fr.set(static_cast<act::Joint>(j), p);
+      }
+      out.push_back(fr);
+    }
+    return out;
+  }();
+  return f;
+}
+
+void report(benchmark::State& state, std::vector<double>& ns) {
+  std::sort(ns.begin(), ns.end());
+  state.counters["median_ns"] = ns[ns.size() / 2];
+  state.counters["p99_ns"] = ns[static_cast<std::size_t>(0.99 * double(ns.size()))];
+}
+
+template <typename Refiner>
+void run_refiner(benchmark::State& state, Refiner& ref) {
+  const auto& f = frames();
+  std::vector<double> ns;
+  ns.reserve(static_cast<std::size_t>(state.max_iterations));
+  Frame refined, next;
+  std::size_t k = 0;
+  double t = 0;
+  for (auto _ : state) {
+    const Frame& m = f[k];
+    const auto t0 = std::chrono::steady_clock::now();
+    const act::RefineStatus s = ref.update(t, m, refined);
+    ref.predict(t + kDt, next);
+    const auto t1 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(s);
+    benchmark::DoNotOptimize(next.positions.data());
+    ns.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count());
+    t += kDt;
+    if (++k == f.size()) k = 0;
+  }
+  report(state, ns);
+}
+
+void BM_PolynomialRefiner(benchmark::State& state) {
+  act::PolynomialRefiner<double> ref;  // N = 15, n = 5, w = 200
+  run_refiner(state, ref);
+}
+
+void BM_KalmanRefiner(benchmark::State& state) {
+  act::KalmanRefiner<double> ref;
+  run_refiner(state, ref);
+}
+
+// Naive baseline: the same refinement, but every one of the 39 coordinates forms its own
+// normal matrix from its own window, factorises it, solves for its coefficients and
+// evaluates them (no sharing of the factorisation, no kernel trick). Same windows, N, n, w,
+// normalisation and voter, no allocation, so the ratio measures the algorithmic sharing.
+class NaiveRefiner {
+ public:
+  static constexpr int N = 15, n = 5, K = n + 1;
+  static constexpr double w = 200, threshold = 0.5;
+
+  void update(double t, const Frame& m, Frame& refined, Frame& next) {
+    for (int j = 0; j < act::kJointCount; ++j) {
+      Joint& J = joints_[static_cast<std::size_t>(j)];
+      Eigen::Vector3d model, pred;
+      const bool has = J.count > 0;
+      for (int a = 0; a < 3 && has; ++a) {
+        double c[K];
+        const int order = fit(J, a, c);
+        model(a) = eval(J, c, order, t);
+        pred(a) = eval(J, c, order, t + kDt);
+      }
+      const bool meas = m.valid.test(static_cast<std::size_t>(j)) && m.positions.col(j).allFinite();
+      Eigen::Vector3d r = m.positions.col(j);
+      if (has && (!meas || (r - model).norm() > threshold)) r = model;
+      refined.positions.col(j) = r;
+      next.positions.col(j) = pred;
+      if (meas) push(J, t, r);
+    }
+  }
+
+ private:
+  struct Joint {
+    double t[N];
+    double p[3][N];
+    int count = 0, head = 0;
+  };
+  static void push(Joint& J, double t, const Eigen::Vector3d& p) {
+    J.t[J.head] = t;
+    for (int a = 0; a < 3; ++a) J.p[a][J.head] = p(a);
+    J.head = (J.head + 1) % N;
+    J.count = std::min(J.count + 1, N);
+  }
+  double tc_ = 0, ih_ = 1;
+  int fit(const Joint& J, int axis, double* c) {
+    const int m = J.count, order = std::min(n, m - 1), k = order + 1;
+    const int s = (J.head - m + N) % N;
+    const double t0 = J.t[s], t1 = J.t[(s + m - 1) % N];
+    const double h = m > 1 ? (t1 - t0) / 2 : 1;
+    tc_ = m > 1 ? (t0 + t1) / 2 : t0;
+    ih_ = 1 / h;
+    double A[K][K] = {}, b[K] = {};
+    for (int i = 0; i < m; ++i) {
+      const int idx = (s + i) % N;
+      const double tau = (J.t[idx] - tc_) * ih_;
+      double phi[K];
+      phi[0] = 1;
+      for (int q = 1; q < k; ++q) phi[q] = phi[q - 1] * tau;
+      for (int p = 0; p < k; ++p) {
+        b[p] += phi[p] * J.p[axis][idx];
+        for (int q = 0; q < k; ++q) A[p][q] += phi[p] * phi[q];
+      }
+    }
+    if (m > 1)
+      for (int p = 2; p < k; ++p)
+        for (int q = 2; q < k; ++q) A[p][q] += w * ih_ * ih_ * ih_ * act::detail::monomial_curvature_gram<double>(p, q);
+    double L[K][K] = {};
+    for (int p = 0; p < k; ++p)
+      for (int q = 0; q <= p; ++q) {
+        double sum = A[p][q];
+        for (int r = 0; r < q; ++r) sum -= L[p][r] * L[q][r];
+        L[p][q] = p == q ? std::sqrt(std::max(sum, 0.0)) : sum / L[q][q];
+      }
+    for (int p = 0; p < k; ++p) {
+      double sum = b[p];
+      for (int r = 0; r < p; ++r) sum -= L[p][r] * c[r];
+      c[p] = sum / L[p][p];
+    }
+    for (int p = k - 1; p >= 0; --p) {
+      double sum = c[p];
+      for (int r = p + 1; r < k; ++r) sum -= L[r][p] * c[r];
+      c[p] = sum / L[p][p];
+    }
+    return order;
+  }
+  double eval(const Joint&, const double* c, int order, double t) const {
+    const double tau = (t - tc_) * ih_;
+    double v = c[order];
+    for (int q = order - 1; q >= 0; --q) v = v * tau + c[q];
+    return v;
+  }
+  std::array<Joint, act::kJointCount> joints_{};
+};
+
+void BM_NaivePerCoordinate(benchmark::State& state) {
+  const auto& f = frames();
+  NaiveRefiner ref;
+  std::vector<double> ns;
+  ns.reserve(static_cast<std::size_t>(state.max_iterations));
+  Frame refined, next;
+  std::size_t k = 0;
+  double t = 0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    ref.update(t, f[k], refined, next);
+    const auto t1 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(next.positions.data());
+    ns.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count());
+    t += kDt;
+    if (++k == f.size()) k = 0;
+  }
+  report(state, ns);
+}
+
+// Same timing harness around nothing: the clock's own cost, to subtract mentally.
+void BM_ClockOverhead(benchmark::State& state) {
+  std::vector<double> ns;
+  ns.reserve(static_cast<std::size_t>(state.max_iterations));
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto t1 = std::chrono::steady_clock::now();
+    ns.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count());
+  }
+  report(state, ns);
+}
+
+}  // namespace
+
+BENCHMARK(BM_PolynomialRefiner)->Iterations(200000)->Repetitions(3);
+BENCHMARK(BM_NaivePerCoordinate)->Iterations(200000)->Repetitions(3);
+BENCHMARK(BM_KalmanRefiner)->Iterations(200000)->Repetitions(3);
+BENCHMARK(BM_ClockOverhead)->Iterations(200000)->Repetitions(3);
+BENCHMARK_MAIN();
