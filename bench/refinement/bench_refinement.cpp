@@ -14,6 +14,7 @@
 #include <chrono>
 #include <cmath>
 #include <random>
+#include <type_traits>
 #include <vector>
 
 namespace {
@@ -21,9 +22,10 @@ namespace {
 using Frame = act::SkeletonFrame<double>;
 constexpr double kDt = 1.0 / 30.0;
 
-// 20 s of a noisy walking skeleton with occasional gross outliers and missing joints.
-const std::vector<Frame>& frames() {
-  static const std::vector<Frame> f = [] {
+// 20 s of a noisy walking skeleton with 3 % gross outliers on limbs and a given per-joint
+// miss rate (misses split the joints into several window groups = factorisations).
+std::vector<Frame> make_frames(double miss_rate) {
+  {
     std::mt19937 rng(3);
     std::normal_distribution<double> n(0, 0.03);
     std::uniform_real_distribution<double> u(0, 1);
@@ -35,14 +37,18 @@ const std::vector<Frame>& frames() {
         const double swing = j >= 5 ? 0.3 * std::sin(6 * t + j) : 0.0;
         Eigen::Vector3d p{1.2 * t + swing + n(rng), 0.05 * j + n(rng), 0.12 * (13 - j) + n(rng)};
         if (j >= 5 && u(rng) < 0.03) p.x() += 1.0;
-        if (u(rng) < 0.01) continue;  // missed joint
+        if (u(rng) < miss_rate) continue;  // missed joint
         fr.set(static_cast<act::Joint>(j), p);
       }
       out.push_back(fr);
     }
     return out;
-  }();
-  return f;
+  }
+}
+
+const std::vector<Frame>& frames(int miss_percent) {
+  static const std::vector<Frame> f0 = make_frames(0.0), f1 = make_frames(0.01), f5 = make_frames(0.05);
+  return miss_percent == 0 ? f0 : miss_percent == 1 ? f1 : f5;
 }
 
 void report(benchmark::State& state, std::vector<double>& ns) {
@@ -53,7 +59,8 @@ void report(benchmark::State& state, std::vector<double>& ns) {
 
 template <typename Refiner>
 void run_refiner(benchmark::State& state, Refiner& ref) {
-  const auto& f = frames();
+  const auto& f = frames(static_cast<int>(state.range(0)));
+  double groups = 0;
   std::vector<double> ns;
   ns.reserve(static_cast<std::size_t>(state.max_iterations));
   Frame refined, next;
@@ -68,10 +75,12 @@ void run_refiner(benchmark::State& state, Refiner& ref) {
     benchmark::DoNotOptimize(s);
     benchmark::DoNotOptimize(next.positions.data());
     ns.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count());
+    if constexpr (std::is_same_v<Refiner, act::PolynomialRefiner<double>>) groups += ref.predictor().factorisations();
     t += kDt;
     if (++k == f.size()) k = 0;
   }
   report(state, ns);
+  if (groups > 0) state.counters["factorisations"] = groups / double(ns.size());
 }
 
 void BM_PolynomialRefiner(benchmark::State& state) {
@@ -177,7 +186,7 @@ class NaiveRefiner {
 };
 
 void BM_NaivePerCoordinate(benchmark::State& state) {
-  const auto& f = frames();
+  const auto& f = frames(static_cast<int>(state.range(0)));
   NaiveRefiner ref;
   std::vector<double> ns;
   ns.reserve(static_cast<std::size_t>(state.max_iterations));
@@ -210,8 +219,9 @@ void BM_ClockOverhead(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_PolynomialRefiner)->Iterations(200000)->Repetitions(3);
-BENCHMARK(BM_NaivePerCoordinate)->Iterations(200000)->Repetitions(3);
-BENCHMARK(BM_KalmanRefiner)->Iterations(200000)->Repetitions(3);
+// Argument: per-joint miss rate in per cent (0, 1, 5).
+BENCHMARK(BM_PolynomialRefiner)->Arg(0)->Arg(1)->Arg(5)->Iterations(200000)->Repetitions(3);
+BENCHMARK(BM_NaivePerCoordinate)->Arg(0)->Arg(1)->Arg(5)->Iterations(200000)->Repetitions(3);
+BENCHMARK(BM_KalmanRefiner)->Arg(1)->Iterations(200000)->Repetitions(3);
 BENCHMARK(BM_ClockOverhead)->Iterations(200000)->Repetitions(3);
 BENCHMARK_MAIN();

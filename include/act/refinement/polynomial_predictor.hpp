@@ -48,8 +48,11 @@
 
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <string>
+#include <type_traits>
+#include <utility>
 
 namespace act {
 
@@ -101,6 +104,9 @@ class PolynomialPredictor {
     params_.validate(MaxWindow, MaxOrder);
     weight_ = Scalar(params_.acceleration_weight);
     max_gap_ = Scalar(params_.max_gap);
+    for (int a = 0; a < kK; ++a)
+      for (int b = 0; b < kK; ++b)
+        gram_[static_cast<std::size_t>(a)][static_cast<std::size_t>(b)] = detail::monomial_curvature_gram<Scalar>(a, b);
     reset();
   }
 
@@ -136,8 +142,8 @@ class PolynomialPredictor {
       // window is always one contiguous slice [head + N - count, head + N).
       w.t[static_cast<std::size_t>(w.head)] = t;
       w.t[static_cast<std::size_t>(w.head + N)] = t;
-      w.p.col(w.head) = frame.positions.col(j);
-      w.p.col(w.head + N) = frame.positions.col(j);
+      w.p.row(w.head) = frame.positions.col(j).transpose();
+      w.p.row(w.head + N) = frame.positions.col(j).transpose();
       w.head = (w.head + 1) % N;
       if (w.count < N) ++w.count;
     }
@@ -174,11 +180,12 @@ class PolynomialPredictor {
  private:
   static constexpr int kK = MaxOrder + 1;  // coefficients
   using TimeArray = std::array<Scalar, 2 * MaxWindow>;
-  using VecM = Eigen::Matrix<Scalar, Eigen::Dynamic, 1, 0, MaxWindow, 1>;
 
   struct JointWindow {
     TimeArray t{};
-    Eigen::Matrix<Scalar, 3, 2 * MaxWindow> p = Eigen::Matrix<Scalar, 3, 2 * MaxWindow>::Zero();
+    // one column per axis (structure of arrays), so each coordinate's window is a
+    // contiguous segment and the per-coordinate dot product vectorises
+    Eigen::Matrix<Scalar, 2 * MaxWindow, 3> p = Eigen::Matrix<Scalar, 2 * MaxWindow, 3>::Zero();
     int head = 0;   // next write position in [0, N)
     int count = 0;  // samples held, <= N
     int start(int N) const noexcept { return head + N - count; }
@@ -192,7 +199,7 @@ class PolynomialPredictor {
     int representative = 0;           // a joint of the group (its window gives the timestamps)
     Scalar tc = 0, inv_h = 1;         // tau = (t - tc) * inv_h
     std::array<Scalar, MaxWindow> tau{};
-    std::array<std::array<Scalar, kK>, kK> L{};  // Cholesky factor of A (lower)
+    Scalar Ainv[kK][kK] = {};         // inverse of the normal matrix A
   };
 
   bool same_times(int a, int b) const noexcept {
@@ -201,9 +208,9 @@ class PolynomialPredictor {
     if (wa.count != wb.count) return false;
     const int N = params_.window;
     const int sa = wa.start(N), sb = wb.start(N);
-    for (int i = wa.count - 1; i >= 0; --i)  // newest first: differences are usually recent
-      if (wa.t[static_cast<std::size_t>(sa + i)] != wb.t[static_cast<std::size_t>(sb + i)]) return false;
-    return true;
+    // bitwise: the same pushes store the same bits (no NaN is ever stored)
+    return std::memcmp(&wa.t[static_cast<std::size_t>(sa)], &wb.t[static_cast<std::size_t>(sb)],
+                       sizeof(Scalar) * static_cast<std::size_t>(wa.count)) == 0;
   }
 
   void rebuild_groups() noexcept {
@@ -235,41 +242,72 @@ class PolynomialPredictor {
     const Scalar h = g.m > 1 ? (t1 - t0) / Scalar(2) : Scalar(1);
     g.tc = g.m > 1 ? (t0 + t1) / Scalar(2) : t0;
     g.inv_h = Scalar(1) / h;
-    const int K = g.order + 1;
-    Scalar A[kK][kK] = {};
+    for (int i = 0; i < g.m; ++i)
+      g.tau[static_cast<std::size_t>(i)] = (w.t[static_cast<std::size_t>(s + i)] - g.tc) * g.inv_h;
+    dispatch(g.order + 1, [&](auto k) { factor_fixed<decltype(k)::value>(g); });
+  }
+
+  // Calls f(std::integral_constant<int, K>) for the runtime K in [1, kK]: the small dense
+  // loops below are then unrolled at compile time for every order.
+  template <typename F>
+  static void dispatch(int K, F&& f) noexcept {
+    dispatch_impl(K, f, std::make_integer_sequence<int, kK>{});
+  }
+  template <typename F, int... I>
+  static void dispatch_impl(int K, F& f, std::integer_sequence<int, I...>) noexcept {
+    (void)((K == I + 1 ? (f(std::integral_constant<int, I + 1>{}), true) : false) || ...);
+  }
+
+  template <int K>
+  void factor_fixed(Group& g) const noexcept {
+    // A_ab = sum_i tau_i^(a+b) (Hankel): accumulate the 2K-1 power sums, not K^2 products.
+    Scalar power_sum[2 * K - 1] = {};
     for (int i = 0; i < g.m; ++i) {
-      const Scalar tau = (w.t[static_cast<std::size_t>(s + i)] - g.tc) * g.inv_h;
-      g.tau[static_cast<std::size_t>(i)] = tau;
-      Scalar phi[kK];
-      phi[0] = 1;
-      for (int k = 1; k < K; ++k) phi[k] = phi[k - 1] * tau;
-      for (int a = 0; a < K; ++a)
-        for (int b = 0; b <= a; ++b) A[a][b] += phi[a] * phi[b];
+      const Scalar tau = g.tau[static_cast<std::size_t>(i)];
+      Scalar p = 1;
+      for (int k = 0; k < 2 * K - 1; ++k, p *= tau) power_sum[k] += p;
     }
+    Scalar A[K][K];
+    for (int a = 0; a < K; ++a)
+      for (int b = 0; b <= a; ++b) A[a][b] = power_sum[a + b];
     if (g.m > 1 && weight_ > 0) {
       const Scalar wh = weight_ * g.inv_h * g.inv_h * g.inv_h;  // w / h^3: penalty in seconds
       for (int a = 2; a < K; ++a)
-        for (int b = 2; b <= a; ++b) A[a][b] += wh * detail::monomial_curvature_gram<Scalar>(a, b);
+        for (int b = 2; b <= a; ++b) A[a][b] += wh * gram_[static_cast<std::size_t>(a)][static_cast<std::size_t>(b)];
     }
-    for (int a = 0; a < K; ++a) {
+    // Cholesky A = L L', then A^-1 = L^-T L^-1 kept explicitly: the per-query solve becomes
+    // one dependency-free K x K product (A is small and well conditioned in normalised time).
+    Scalar L[K][K] = {}, Li[K][K] = {};
+    for (int a = 0; a < K; ++a)
       for (int b = 0; b <= a; ++b) {
         Scalar sum = A[a][b];
-        for (int c = 0; c < b; ++c) sum -= g.L[static_cast<std::size_t>(a)][static_cast<std::size_t>(c)] *
-                                           g.L[static_cast<std::size_t>(b)][static_cast<std::size_t>(c)];
-        if (a == b)
-          g.L[static_cast<std::size_t>(a)][static_cast<std::size_t>(a)] = std::sqrt(std::max(sum, Scalar(0)));
-        else
-          g.L[static_cast<std::size_t>(a)][static_cast<std::size_t>(b)] =
-              sum / g.L[static_cast<std::size_t>(b)][static_cast<std::size_t>(b)];
+        for (int c = 0; c < b; ++c) sum -= L[a][c] * L[b][c];
+        L[a][b] = (a == b) ? std::sqrt(std::max(sum, std::numeric_limits<Scalar>::min())) : sum / L[b][b];
+      }
+    for (int a = 0; a < K; ++a) {
+      Li[a][a] = Scalar(1) / L[a][a];
+      for (int b = 0; b < a; ++b) {
+        Scalar sum = 0;
+        for (int c = b; c < a; ++c) sum += L[a][c] * Li[c][b];
+        Li[a][b] = -sum * Li[a][a];
       }
     }
+    for (int a = 0; a < K; ++a)
+      for (int b = 0; b <= a; ++b) {
+        Scalar sum = 0;
+        for (int c = a; c < K; ++c) sum += Li[c][a] * Li[c][b];
+        g.Ainv[a][b] = g.Ainv[b][a] = sum;
+      }
   }
 
   // kappa = V A^-1 d^k phi(t)/dt^k: the window weights that give the model (derivative) at t.
-  void kernel(const Group& g, Scalar t, int derivative, VecM& kappa) const noexcept {
-    const int K = g.order + 1;
+  void kernel(const Group& g, Scalar t, int derivative, Scalar* kappa) const noexcept {
+    dispatch(g.order + 1, [&](auto k) { kernel_fixed<decltype(k)::value>(g, t, derivative, kappa); });
+  }
+  template <int K>
+  static void kernel_fixed(const Group& g, Scalar t, int derivative, Scalar* kappa) noexcept {
     const Scalar tau = (t - g.tc) * g.inv_h;
-    Scalar x[kK];
+    Scalar x[K];
     // phi or its time derivative: d/dt tau^k = k tau^(k-1) / h
     if (derivative == 0) {
       x[0] = 1;
@@ -279,21 +317,16 @@ class PolynomialPredictor {
       Scalar p = 1;
       for (int k = 1; k < K; ++k, p *= tau) x[k] = Scalar(k) * p * g.inv_h;
     }
-    for (int a = 0; a < K; ++a) {  // L y = x
-      Scalar sum = x[a];
-      for (int c = 0; c < a; ++c) sum -= g.L[static_cast<std::size_t>(a)][static_cast<std::size_t>(c)] * x[c];
-      x[a] = sum / g.L[static_cast<std::size_t>(a)][static_cast<std::size_t>(a)];
+    Scalar y[K];
+    for (int a = 0; a < K; ++a) {
+      Scalar sum = 0;
+      for (int c = 0; c < K; ++c) sum += g.Ainv[a][c] * x[c];
+      y[a] = sum;
     }
-    for (int a = K - 1; a >= 0; --a) {  // L' z = y
-      Scalar sum = x[a];
-      for (int c = a + 1; c < K; ++c) sum -= g.L[static_cast<std::size_t>(c)][static_cast<std::size_t>(a)] * x[c];
-      x[a] = sum / g.L[static_cast<std::size_t>(a)][static_cast<std::size_t>(a)];
-    }
-    kappa.resize(g.m);
-    for (int i = 0; i < g.m; ++i) {  // Horner: kappa_i = sum_k tau_i^k x_k
+    for (int i = 0; i < g.m; ++i) {  // Horner: kappa_i = sum_k tau_i^k y_k
       const Scalar ti = g.tau[static_cast<std::size_t>(i)];
-      Scalar v = x[K - 1];
-      for (int k = K - 2; k >= 0; --k) v = v * ti + x[k];
+      Scalar v = y[K - 1];
+      for (int k = K - 2; k >= 0; --k) v = v * ti + y[k];
       kappa[i] = v;
     }
   }
@@ -303,7 +336,7 @@ class PolynomialPredictor {
     out.valid.reset();
     if (!std::isfinite(t)) return false;
     const int N = params_.window;
-    VecM kappa;
+    alignas(16) Scalar kappa[MaxWindow];
     for (int g = 0; g < group_count_; ++g) {
       const Group& grp = groups_[static_cast<std::size_t>(g)];
       bool computed = false;
@@ -312,7 +345,9 @@ class PolynomialPredictor {
         const JointWindow& w = windows_[static_cast<std::size_t>(j)];
         if (t - w.newest(N) > max_gap_) continue;
         if (!computed) kernel(grp, t, derivative, kappa), computed = true;
-        out.positions.col(j).noalias() = w.p.middleCols(w.start(N), grp.m) * kappa;
+        const Eigen::Map<const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>> k(kappa, grp.m);
+        const int st = w.start(N);
+        for (int a = 0; a < 3; ++a) out.positions(a, j) = w.p.col(a).segment(st, grp.m).dot(k);
         out.valid.set(static_cast<std::size_t>(j));
       }
     }
@@ -321,6 +356,7 @@ class PolynomialPredictor {
 
   Params params_;
   Scalar weight_ = 0, max_gap_ = 0;
+  std::array<std::array<Scalar, kK>, kK> gram_{};
   std::array<JointWindow, kJointCount> windows_{};
   std::array<Group, kJointCount> groups_{};
   std::array<signed char, kJointCount> group_of_{};
