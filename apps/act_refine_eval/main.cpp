@@ -103,7 +103,7 @@ int main(int argc, char** argv) {
   std::vector<int> windows{5, 10, 15, 20, 30}, orders{1, 2, 3, 4, 5, 6};
   std::vector<double> weights{200, 1, 0.01, 0.001, 0};
   int ours_window = 15, ours_order = 5;
-  double ours_weight = 0.01;
+  double ours_weight = act::PolynomialPredictorParams::recommended().acceleration_weight;
   act::KalmanRefinerParams kalman;
   act::sim::StereoNoiseParams noise;
   app.add_option("--clips", clips_dir, "CMU clip directory (default: $ACT_MOCAP_DIR)");

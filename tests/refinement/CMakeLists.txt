@@ -2,3 +2,4 @@ act_add_test(NAME test_polynomial_predictor SOURCES test_polynomial_predictor.cp
 act_add_test(NAME test_voter SOURCES test_voter.cpp)
 act_add_test(NAME test_refiners SOURCES test_refiners.cpp)
 act_add_test(NAME test_stereo_noise SOURCES test_stereo_noise.cpp)
+act_add_test(NAME test_refinement_cmu SOURCES test_refinement_cmu.cpp MOCAP)

@@ -63,6 +63,15 @@ struct PolynomialPredictorParams {
   double acceleration_weight = 200;   ///< w [s^3]: weight of the integrated squared acceleration (>= 0)
   double max_gap = 0.5;               ///< [s] a joint not seen for longer has no model; its window restarts (> 0)
 
+  /// What our CMU evaluation supports at 30 Hz (docs/refinement.md): the paper's N and n
+  /// with w = 0.001 s^3. With the paper's w = 200 s^3 the penalty flattens every order to
+  /// a straight-line fit (all n give the same error); w = 0 is unstable in the voter loop.
+  static PolynomialPredictorParams recommended() {
+    PolynomialPredictorParams p;
+    p.acceleration_weight = 0.001;
+    return p;
+  }
+
   /// Throws act::InvalidParameter naming the field when out of range.
   void validate(int max_window, int max_order) const {
     if (window < 1 || window > max_window)
