@@ -60,6 +60,12 @@ std::vector<Clip> load_set(const fs::path& dir, const Names& names, double rate,
   return out;
 }
 
+std::string wname(double w) {  // file-name form of a weight: 200, 0.001, 0
+  char b[64];
+  std::snprintf(b, sizeof b, "%g", w);
+  return b;
+}
+
 std::string fmt(double v, int prec = 4) {
   char b[64];
   std::snprintf(b, sizeof b, "%.*f", prec, v);
@@ -162,10 +168,10 @@ int main(int argc, char** argv) {
       md << "\n|---|";
       for (std::size_t i = 0; i < orders.size(); ++i) md << "---|";
       md << "\n";
-      std::ofstream dat(out / ("fig3_" + set + "_w" + fmt(w, 0) + ".dat"));
-      dat << "# n, then median error [m] for N =";
+      std::ofstream dat(out / ("fig3_" + set + "_w" + wname(w) + ".dat"));
+      dat << "# n, then median error [m] with ground-truth history for N =";
       for (int N : windows) dat << " " << N;
-      dat << "\n";
+      dat << ", then the same with the noisy refined history\n";
       std::map<std::pair<int, int>, act::ErrorDistribution> dist, noisy_dist;
       double best = 1e9, best_noisy = 1e9;
       int bN = 0, bn = 0, bNn = 0, bnn = 0;
@@ -203,8 +209,8 @@ int main(int argc, char** argv) {
                   << "," << dn.median << "," << dn.q3 << "," << dn.p90 << "\n";
           if (dn.median < best_noisy) best_noisy = dn.median, bNn = N, bnn = n;
           if (d.median < best) best = d.median, bN = N, bn = n;
-          if ((N == 15 && n == 5) || (N == 5 && n == 1) || (N == 10 && n == 2) || (N == 30 && n == 6))
-            write_samples(out / ("fig3_samples_" + set + "_w" + fmt(w, 0) + "_N" + std::to_string(N) + "_n" +
+          if ((N == 15 && n == 5) || (N == 5 && n == 3) || (N == 30 && n == 6))
+            write_samples(out / ("fig3_samples_" + set + "_w" + wname(w) + "_N" + std::to_string(N) + "_n" +
                                  std::to_string(n) + ".dat"),
                           all);
         }
@@ -227,6 +233,10 @@ int main(int argc, char** argv) {
         for (int N : windows) {
           auto it = dist.find({N, n});
           dat << " " << (it == dist.end() ? std::string("NaN") : std::to_string(it->second.median));
+        }
+        for (int N : windows) {
+          auto it = noisy_dist.find({N, n});
+          dat << " " << (it == noisy_dist.end() ? std::string("NaN") : std::to_string(it->second.median));
         }
         dat << "\n";
       }
