@@ -287,9 +287,9 @@ int main(int argc, char** argv) {
         add("raw", e, provided / total);
       }
       // reconstruction error of the refined pose and one-step prediction error of the model
+      Frame refined, pred;
       auto run = [&](const std::string& m, auto& refiner) {
         std::vector<double> e, pe;
-        Frame refined, pred;
         double provided = 0, total = 0;
         for (std::size_t k = 0; k < c.seq.size(); ++k) {
           if (k >= 15) {
