@@ -116,9 +116,9 @@ int main(int argc, char** argv) {
   app.add_option("--out", out_dir, "output directory for tables and samples");
   app.add_option("--rate", rate, "camera rate [Hz]");
   app.add_option("--seconds", seconds, "use only the first seconds of each clip (0 = all)");
-  app.add_option("--windows", windows, "N values (Fig. 3)");
-  app.add_option("--orders", orders, "n values (Fig. 3)");
-  app.add_option("--weights", weights, "acceleration weights w [s^3] (Fig. 3)");
+  app.add_option("--windows", windows, "N values (Fig. 3)")->delimiter(',');
+  app.add_option("--orders", orders, "n values (Fig. 3)")->delimiter(',');
+  app.add_option("--weights", weights, "acceleration weights w [s^3] (Fig. 3)")->delimiter(',');
   app.add_option("--ours-window", ours_window, "N of the recommended configuration (Fig. 8)");
   app.add_option("--ours-order", ours_order, "n of the recommended configuration (Fig. 8)");
   app.add_option("--ours-weight", ours_weight, "w of the recommended configuration (Fig. 8)");
