@@ -6,6 +6,7 @@
 
 #include "check.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <type_traits>
@@ -180,6 +181,33 @@ void test_kalman_noise() {
   ACT_CHECK(kf.position_sigma(act::Joint::Hip) < 0.05);
 }
 
+// float instantiations: same behaviour to float precision (times relative to a recent epoch).
+template <typename Refiner>
+void test_float(const char* name) {
+  Refiner rf;
+  act::PolynomialRefiner<double> rd;
+  act::SkeletonFrame<float> of;
+  Frame od;
+  double worst = 0;
+  for (int i = 0; i < 60; ++i) {
+    Frame m = truth(i / 30.0);
+    if (i == 40) m.positions(0, 7) += 1.0;
+    const auto s = rf.update(float(i) / 30.0f, m.cast<float>(), of);
+    ACT_CHECK(s.ok());
+    if constexpr (std::is_same_v<Refiner, act::PolynomialRefiner<float>>) {
+      rd.update(i / 30.0, m, od);
+      worst = std::max(worst, (of.positions.cast<double>() - od.positions).cwiseAbs().maxCoeff());
+    }
+    if (i == 40) ACT_CHECK(s.joints[7] == JointRefinement::ModelOutlier);
+  }
+  if constexpr (std::is_same_v<Refiner, act::PolynomialRefiner<float>>)
+    std::printf("%s: float vs double worst difference %.2e m\n", name, worst);
+  else
+    std::printf("%s: runs, outlier gated\n", name);
+  ACT_CHECK(worst < 1e-3);
+  ACT_CHECK(of.all_valid() && of.positions.allFinite());
+}
+
 void test_params() {
   act::PolynomialRefinerParams p;
   p.predictor.order = 20;
@@ -205,6 +233,8 @@ int main() {
   test_common<act::PolynomialRefiner<double>>("polynomial refiner");
   test_common<act::KalmanRefiner<double>>("kalman refiner");
   test_kalman_noise();
+  test_float<act::PolynomialRefiner<float>>("polynomial refiner<float>");
+  test_float<act::KalmanRefiner<float>>("kalman refiner<float>");
   test_params();
   return act::test::finish();
 }

@@ -124,6 +124,24 @@ void test_determinism() {
   ACT_CHECK(m1.valid == m2.valid);
 }
 
+void test_float() {  // float instantiation agrees with double on the same seed
+  act::sim::StereoNoise<double> d;
+  act::sim::StereoNoise<float> f;
+  act::sim::StereoCameraPose<double> cd;
+  act::sim::StereoCameraPose<float> cf;
+  cd.position = {0, 0, 1.3};
+  cf.position = {0, 0, 1.3f};
+  const Frame gt = pose_at(4.0);
+  Frame md;
+  act::SkeletonFrame<float> mf;
+  d.measure(cd, gt, md);
+  f.measure(cf, gt.cast<float>(), mf);
+  ACT_CHECK(md.valid == mf.valid);
+  for (int j = 0; j < act::kJointCount; ++j)
+    if (md.valid.test(static_cast<std::size_t>(j)))
+      ACT_CHECK_NEAR((mf.positions.col(j).cast<double>() - md.positions.col(j)).norm(), 0.0, 1e-4);
+}
+
 void test_params() {
   act::sim::StereoCameraModel c;
   c.baseline_m = 0;
@@ -142,6 +160,7 @@ int main() {
   test_depth_and_lateral_sigma();
   test_outliers_drops_view();
   test_determinism();
+  test_float();
   test_params();
   return act::test::finish();
 }
