@@ -104,7 +104,7 @@ act::sim::StereoCameraPose<double> follow_camera(const Frame& truth, double dist
 
 int main(int argc, char** argv) {
   CLI::App app{"act skeleton refinement evaluation (paper Fig. 3 and Fig. 8 analogue)"};
-  std::string clips_dir, out_dir = "docs/refinement";
+  std::string clips_dir, out_dir = "refinement_eval";
   double rate = 30, seconds = 0, distance = 4.0;
   std::vector<int> windows{5, 10, 15, 20, 30}, orders{1, 2, 3, 4, 5, 6};
   std::vector<double> weights{200, 1, 0.01, 0.001, 0};
@@ -113,7 +113,7 @@ int main(int argc, char** argv) {
   act::KalmanRefinerParams kalman;
   act::sim::StereoNoiseParams noise;
   app.add_option("--clips", clips_dir, "CMU clip directory (default: $ACT_MOCAP_DIR)");
-  app.add_option("--out", out_dir, "output directory for tables and samples");
+  app.add_option("--out", out_dir, "output directory for tables and raw samples (scripts/refinement_eval.sh copies the tables to docs/)");
   app.add_option("--rate", rate, "camera rate [Hz]");
   app.add_option("--seconds", seconds, "use only the first seconds of each clip (0 = all)");
   app.add_option("--windows", windows, "N values (Fig. 3)")->delimiter(',');
