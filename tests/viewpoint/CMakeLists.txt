@@ -1,0 +1,4 @@
+act_add_test(NAME test_view_descriptor SOURCES test_view_descriptor.cpp)
+act_add_test(NAME test_subject_speed SOURCES test_subject_speed.cpp)
+act_add_test(NAME test_viewpoint_selector SOURCES test_viewpoint_selector.cpp)
+act_add_test(NAME test_viewpoint_metrics SOURCES test_viewpoint_metrics.cpp)
