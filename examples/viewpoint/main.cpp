@@ -14,7 +14,8 @@ int main() {
   options.side = Side::nearer_camera;  // never cross the subject when e3 flips sign
   ViewpointSelector<double> selector(options);  // validates options (throws act::InvalidParameter), then never throws
 
-  CameraState<double> camera{Eigen::Vector3d(0, -5, 1.8), M_PI / 2};  // 5 m south, facing north
+  CameraState<double> camera{Eigen::Vector3d(0, -5, 1.8), act::frames::pi<double>() / 2};  // 5 m south, facing north
+  const double kDeg = 180 / act::frames::pi<double>();
   int new_views = 0, gated = 0;
   for (int i = 0; i < 75; ++i) {  // 3 s at 25 Hz
     const double t = i / 25.0;
@@ -49,7 +50,7 @@ int main() {
     }
     if (i % 15 == 0)
       std::printf("t=%.2f s  cam (%.2f %.2f %.2f)  yaw %.0f deg  gimbal %.0f deg  r %.2f m  eps %.2f  %s\n", t,
-                  vp.position.x(), vp.position.y(), vp.position.z(), vp.yaw * 180 / M_PI, vp.gimbal_pitch * 180 / M_PI,
+                  vp.position.x(), vp.position.y(), vp.position.z(), vp.yaw * kDeg, vp.gimbal_pitch * kDeg,
                   vp.radius, vp.epsilon, std::string(to_string(vp.status)).c_str());
     if (!vp.position.allFinite()) return 1;
   }
