@@ -136,8 +136,8 @@ struct Viewpoint {
   Scalar speed = 0;                    ///< subject speed v used in Eq. 4 (m/s)
   Vec3 subject_centre = Vec3::Zero();  ///< centre of the pose (W, m)
   Vec3 direction = Vec3::UnitX();      ///< unit, from subject_centre toward the camera, after limits
-  Vec3 best_view = Vec3::UnitX();      ///< unit e3 of this pose with its sign resolved, before limits
-                                       ///< (equals direction's source; when held, the rejected e3)
+  Vec3 best_view = Vec3::UnitX();      ///< unit e3 of this pose, sign resolved, before the limits (also when
+                                       ///< gated: the rejected view); the kept direction when there is no e3
   Vec3 eigenvalues = Vec3::Zero();     ///< lambda1 >= lambda2 >= lambda3 (m^2); zero when degenerate
   Scalar epsilon = 0;                  ///< lambda2 / lambda3 (Eq. 6); 0 when degenerate
   ViewpointStatus status = ViewpointStatus::degenerate_pose;
