@@ -4,6 +4,7 @@
 // (25 Hz, the paper's camera rate), three strategies choose a viewpoint per frame:
 //   nogate     the paper's PCA view (Eq. 4, 5) with the pitch and height limits, no gate
 //   gate       the same with the viewpoint-jump gate (Eq. 6, epsilon < 1.5 keeps the previous)
+//   gate_front the same with the e3 sign toward the subject's front (Side::front)
 //   optimiser  act::optimisation::ViewOptimiser (projected spread - distance penalty, NLopt)
 // The pose given is the actual pose (no prediction error: this isolates the viewpoint
 // logic) and the camera is assumed to reach each viewpoint (ideal tracking: the current
@@ -79,7 +80,7 @@ int main(int argc, char** argv) {
   }
   fs::create_directories(out_dir);
   const PinholeCamera<double> K = PinholeCamera<double>::from_hfov(1280, 720, hfov_deg / kRad2Deg);
-  const std::vector<std::string> strategies = {"nogate", "gate"
+  const std::vector<std::string> strategies = {"nogate", "gate", "gate_front"
 #ifdef ACT_VIEWPOINT_EVAL_NLOPT
                                                , "optimiser"
 #endif
@@ -107,6 +108,7 @@ int main(int argc, char** argv) {
     for (const std::string& strat : strategies) {
       ViewpointOptions<double> vo;
       if (strat == "nogate") vo.epsilon_threshold = 1;  // epsilon >= 1 always: never gated
+      if (strat == "gate_front") vo.side = Side::front;  // e3 toward the torso front instead of the camera
       ViewpointSelector<double> sel(vo);
 #ifdef ACT_VIEWPOINT_EVAL_NLOPT
       act::optimisation::ViewOptimiserOptions oo;
