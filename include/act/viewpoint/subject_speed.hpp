@@ -105,18 +105,20 @@ class SubjectSpeedEstimator {
     for (int which = 0; which < 2; ++which) {
       const bool have = which == 0 ? s.has_neck : s.has_hip;
       if (!have) continue;
-      for (int age = count_ - 1; age >= 1; --age) {
+      // Walk back from the newest: the oldest sample with this keypoint still inside the
+      // window (or, if even the previous sample is older, that one).
+      int pick = 0;
+      for (int age = 1; age < count_; ++age) {
         const Sample& old = at(age);
-        const Scalar span = time - old.t;
-        if (span > opt_.window_s * Scalar(1.0001) && age > 1) continue;  // too old, unless it is the only one
-        const bool old_have = which == 0 ? old.has_neck : old.has_hip;
-        if (!old_have) continue;
-        const Vec3& a = which == 0 ? s.neck : s.hip;
-        const Vec3& b = which == 0 ? old.neck : old.hip;
-        sum += (a - b).norm() / span;
-        ++n;
-        break;
+        if (time - old.t > opt_.window_s * Scalar(1.0001) && age > 1) break;
+        if (which == 0 ? old.has_neck : old.has_hip) pick = age;
       }
+      if (pick == 0) continue;
+      const Sample& old = at(pick);
+      const Vec3& a = which == 0 ? s.neck : s.hip;
+      const Vec3& b = which == 0 ? old.neck : old.hip;
+      sum += (a - b).norm() / (time - old.t);
+      ++n;
     }
     if (n == 0) return SpeedStatus::warming_up;
     Scalar raw = sum / Scalar(n);

@@ -161,7 +161,7 @@ template <typename Scalar>
 Eigen::Matrix<Scalar, 3, 1> limit_direction(const Eigen::Matrix<Scalar, 3, 1>& d, const Eigen::Matrix<Scalar, 3, 1>& centre,
                                             Scalar radius, Scalar fallback_azimuth, const ViewpointOptions<Scalar>& opt,
                                             bool& pitch_clamped, bool& height_clamped) noexcept {
-  const Scalar horiz = std::hypot(d.x(), d.y());
+  const Scalar horiz = std::sqrt(d.x() * d.x() + d.y() * d.y());  // unit d: no overflow, cheaper than hypot
   const Scalar azimuth = horiz > Scalar(1e-9) ? std::atan2(d.y(), d.x()) : fallback_azimuth;
   Scalar elevation = std::atan2(d.z(), horiz);  // of the camera position seen from the centre
   // Look pitch = -elevation in [min_pitch, max_pitch]  <=>  elevation in [-max_pitch, -min_pitch].
