@@ -1,0 +1,351 @@
+// act/perception/stereo_camera.hpp: the calibrated stereo rig of paper Sec. III.A.
+//
+// Frames (docs/frames.md, include/act/core/frames.hpp), each a tag type below:
+//   R  rectified left camera (OpenCV optical axes: x right, y down, z forward). Disparity,
+//      depth and the paper's Eq. 1 live here, because SGBM matches rectified rows.
+//   C  physical left camera, optical axes. R -> C is the rectification rotation R1^T.
+//   B  drone body, FLU (x forward, y left, z up); C -> B is the camera mount.
+//   W  world, ENU; B -> W is the drone pose (VINS in the paper, Sec. V).
+// Transforms are tagged with their frames, Transform<S, To, From>, so that composing
+// T_WB * T_BC compiles and T_BC * T_WB does not.
+//
+// Calibration files are the YAML/XML that OpenCV's stereo calibration writes
+// (cv::FileStorage; samples/cpp/stereo_calib.cpp: intrinsics M1 D1 M2 D2, extrinsics R T).
+#pragma once
+
+#include <act/core/error.hpp>
+#include <act/core/frames.hpp>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace act::perception {
+
+/// Frame tags (see the header comment).
+namespace frame {
+struct W {};  ///< world, ENU
+struct B {};  ///< drone body, FLU
+struct C {};  ///< physical left camera, optical axes
+struct R {};  ///< rectified left camera, optical axes (Eq. 1)
+}  // namespace frame
+
+/// A rigid transform p_To = rotation * p_From + translation, tagged with its frames.
+template <typename Scalar, typename To, typename From>
+struct Transform {
+  using Mat3 = Eigen::Matrix<Scalar, 3, 3>;
+  using Vec3 = Eigen::Matrix<Scalar, 3, 1>;
+  Mat3 rotation = Mat3::Identity();
+  Vec3 translation = Vec3::Zero();
+
+  Vec3 apply(const Vec3& p) const { return rotation * p + translation; }
+  Vec3 apply_direction(const Vec3& d) const { return rotation * d; }
+  Transform<Scalar, From, To> inverse() const {
+    Transform<Scalar, From, To> inv;
+    inv.rotation = rotation.transpose();
+    inv.translation = -(inv.rotation * translation);
+    return inv;
+  }
+  template <typename Mid>
+  friend Transform<Scalar, To, Mid> operator*(const Transform& a, const Transform<Scalar, From, Mid>& b) {
+    Transform<Scalar, To, Mid> c;
+    c.rotation = a.rotation * b.rotation;
+    c.translation = a.rotation * b.translation + a.translation;
+    return c;
+  }
+};
+
+/// The mount of a forward-looking camera on the body: optical z = body x (forward),
+/// optical x = -body y (right), optical y = -body z (down), tilted by `pitch` (up
+/// positive, as in frames.hpp) and displaced by `offset_B` from the body origin.
+template <typename Scalar>
+Transform<Scalar, frame::B, frame::C> forward_camera_mount(Scalar pitch = 0,
+                                                           const Eigen::Matrix<Scalar, 3, 1>& offset_B =
+                                                               Eigen::Matrix<Scalar, 3, 1>::Zero()) {
+  Transform<Scalar, frame::B, frame::C> T;
+  Eigen::Matrix<Scalar, 3, 3> level;
+  level << 0, 0, 1, -1, 0, 0, 0, -1, 0;  // columns: C's x, y, z seen in B
+  // Body y points left, and a positive rotation about it tips x down: pitch up is -pitch about y.
+  T.rotation = Eigen::AngleAxis<Scalar>(-pitch, Eigen::Matrix<Scalar, 3, 1>::UnitY()).toRotationMatrix() * level;
+  T.translation = offset_B;
+  return T;
+}
+
+/// The drone's pose in W: position and attitude (body FLU -> ENU). `level_pose` builds
+/// the planner's model (yaw only, frames::body_to_world_rotation).
+template <typename Scalar>
+Transform<Scalar, frame::W, frame::B> drone_pose(const Eigen::Matrix<Scalar, 3, 1>& position_W,
+                                                 const Eigen::Quaternion<Scalar>& attitude_WB) {
+  Transform<Scalar, frame::W, frame::B> T;
+  T.rotation = attitude_WB.normalized().toRotationMatrix();
+  T.translation = position_W;
+  return T;
+}
+template <typename Scalar>
+Transform<Scalar, frame::W, frame::B> level_pose(const Eigen::Matrix<Scalar, 3, 1>& position_W, Scalar yaw) {
+  Transform<Scalar, frame::W, frame::B> T;
+  T.rotation = frames::body_to_world_rotation(yaw);
+  T.translation = position_W;
+  return T;
+}
+
+/// What OpenCV's stereo calibration produces: both cameras' intrinsics and distortion,
+/// and the pose of the right camera in the left one (x_right = R x_left + T).
+struct StereoCalibration {
+  cv::Matx33d K1 = cv::Matx33d::eye(), K2 = cv::Matx33d::eye();
+  cv::Mat D1 = cv::Mat::zeros(1, 5, CV_64F), D2 = cv::Mat::zeros(1, 5, CV_64F);
+  cv::Matx33d R = cv::Matx33d::eye();
+  cv::Vec3d T{-0.25, 0, 0};  ///< metres (after LoadOptions::translation_to_m)
+  cv::Size image_size{752, 480};
+};
+
+struct CalibrationLoadOptions {
+  /// OpenCV's calibration writes T in the unit of the calibration target's square size;
+  /// multiply by this to get metres (1e-3 for a target measured in millimetres).
+  double translation_to_m = 1.0;
+  /// Used when the file has no image size (OpenCV's stereo_calib sample writes none).
+  cv::Size default_image_size{0, 0};
+};
+
+namespace detail {
+
+inline cv::Mat read_matrix(const cv::FileStorage& fs, const std::string& file, const char* const* names, int rows,
+                           int cols, bool required) {
+  for (const char* const* n = names; *n != nullptr; ++n) {
+    const cv::FileNode node = fs[*n];
+    if (node.empty()) continue;
+    cv::Mat m;
+    try {
+      node >> m;
+    } catch (const cv::Exception&) {
+      throw ParseError(file, 0, std::string("field ") + *n + " is not an OpenCV matrix");
+    }
+    if (m.empty()) throw ParseError(file, 0, std::string("field ") + *n + " is not an OpenCV matrix");
+    m.convertTo(m, CV_64F);
+    const bool ok = cols < 0 ? (m.total() == 4 || m.total() == 5 || m.total() == 8 || m.total() == 12 ||
+                                m.total() == 14) && (m.rows == 1 || m.cols == 1)
+                             : (m.rows * m.cols == rows * cols);
+    if (!ok) throw ParseError(file, 0, std::string("field ") + *n + " has the wrong size (" + std::to_string(m.rows) +
+                                           "x" + std::to_string(m.cols) + ")");
+    if (cv::countNonZero(m != m) > 0) throw ParseError(file, 0, std::string("field ") + *n + " holds NaN");
+    return cols < 0 ? m.reshape(1, 1) : m.reshape(1, rows);
+  }
+  if (required) {
+    std::string all;
+    for (const char* const* n = names; *n != nullptr; ++n) all += (all.empty() ? "" : " or ") + std::string(*n);
+    throw ParseError(file, 0, "missing field " + all);
+  }
+  return {};
+}
+
+}  // namespace detail
+
+/// Reads a stereo calibration from one FileStorage file (YAML, XML or JSON) holding
+/// K1|M1|cameraMatrix1, D1|distCoeffs1, K2|M2|cameraMatrix2, D2|distCoeffs2, R, T and
+/// optionally image_size ([w, h]) or image_width + image_height. Pass a second file when
+/// intrinsics and extrinsics are split as stereo_calib writes them. Throws act::ParseError
+/// naming the file and field.
+inline StereoCalibration load_stereo_calibration(const std::string& file, const std::string& second_file = "",
+                                                 const CalibrationLoadOptions& opt = {}) {
+  if (!(opt.translation_to_m > 0) || !std::isfinite(opt.translation_to_m))
+    throw InvalidParameter("translation_to_m", "must be positive");
+  StereoCalibration c;
+  bool have_size = false;
+  static const char* kK1[] = {"K1", "M1", "cameraMatrix1", nullptr};
+  static const char* kK2[] = {"K2", "M2", "cameraMatrix2", nullptr};
+  static const char* kD1[] = {"D1", "distCoeffs1", nullptr};
+  static const char* kD2[] = {"D2", "distCoeffs2", nullptr};
+  static const char* kR[] = {"R", nullptr};
+  static const char* kT[] = {"T", nullptr};
+  bool got[6] = {false, false, false, false, false, false};
+  const std::string files[2] = {file, second_file};
+  for (const std::string& f : files) {
+    if (f.empty()) continue;
+    cv::FileStorage fs;
+    try {
+      if (!fs.open(f, cv::FileStorage::READ)) throw ParseError(f, 0, "cannot open calibration file");
+    } catch (const cv::Exception& e) {
+      throw ParseError(f, 0, std::string("not a readable OpenCV FileStorage file (") + e.err + ")");
+    }
+    const char* const* lists[6] = {kK1, kD1, kK2, kD2, kR, kT};
+    for (int i = 0; i < 6; ++i) {
+      if (got[i]) continue;
+      const cv::Mat m = detail::read_matrix(fs, f, lists[i], 3, (i == 1 || i == 3) ? -1 : (i == 5 ? 1 : 3), false);
+      if (m.empty()) continue;
+      got[i] = true;
+      switch (i) {
+        case 0: c.K1 = cv::Matx33d(m.ptr<double>()); break;
+        case 1: c.D1 = m.clone(); break;
+        case 2: c.K2 = cv::Matx33d(m.ptr<double>()); break;
+        case 3: c.D2 = m.clone(); break;
+        case 4: c.R = cv::Matx33d(m.ptr<double>()); break;
+        default: c.T = cv::Vec3d(m.ptr<double>()) * opt.translation_to_m; break;
+      }
+    }
+    if (!have_size) {
+      const cv::FileNode s = fs["image_size"].empty() ? fs["imageSize"] : fs["image_size"];
+      if (!s.empty()) {
+        if (!s.isSeq() || s.size() != 2) throw ParseError(f, 0, "field image_size must be [width, height]");
+        c.image_size = cv::Size(static_cast<int>(s[0]), static_cast<int>(s[1]));
+        have_size = true;
+      } else if (!fs["image_width"].empty() && !fs["image_height"].empty()) {
+        c.image_size = cv::Size(static_cast<int>(fs["image_width"]), static_cast<int>(fs["image_height"]));
+        have_size = true;
+      }
+    }
+  }
+  const char* names[6] = {"K1 (or M1)", "D1", "K2 (or M2)", "D2", "R", "T"};
+  for (int i = 0; i < 6; ++i)
+    if (!got[i]) throw ParseError(second_file.empty() ? file : file + " + " + second_file, 0,
+                                  std::string("missing field ") + names[i]);
+  if (!have_size) c.image_size = opt.default_image_size;
+  if (c.image_size.width <= 0 || c.image_size.height <= 0)
+    throw ParseError(file, 0, "missing or non-positive image_size (give [width, height] or default_image_size)");
+  const double b = cv::norm(c.T);
+  if (!(b > 0.01 && b < 2.0))
+    throw ParseError(file, 0, "field T: baseline " + std::to_string(b) +
+                                  " is not a plausible number of metres (0.01 to 2); set translation_to_m "
+                                  "(1e-3 for millimetres)");
+  for (const cv::Matx33d* K : {&c.K1, &c.K2})
+    if (!((*K)(0, 0) > 0 && (*K)(1, 1) > 0)) throw ParseError(file, 0, "camera matrix with non-positive focal length");
+  return c;
+}
+
+/// Writes a calibration the way load_stereo_calibration reads it (and OpenCV tools do).
+inline void save_stereo_calibration(const std::string& file, const StereoCalibration& c) {
+  cv::FileStorage fs(file, cv::FileStorage::WRITE);
+  if (!fs.isOpened()) throw ParseError(file, 0, "cannot write calibration file");
+  fs << "image_size" << c.image_size << "K1" << cv::Mat(c.K1) << "D1" << c.D1 << "K2" << cv::Mat(c.K2) << "D2"
+     << c.D2 << "R" << cv::Mat(c.R) << "T" << cv::Mat(c.T);
+}
+
+/// The rectified rig: rectification maps for both cameras and the rectified left
+/// camera's intrinsics (fx, fy, cx, cy of Eq. 1) and baseline.
+class StereoCamera {
+ public:
+  /// An already rectified, undistorted pair (synthetic renderer, pre-rectified driver
+  /// output): no remapping, rectified frame R = physical frame C.
+  static StereoCamera rectified(double fx, double fy, double cx, double cy, double baseline_m, cv::Size size) {
+    if (!(fx > 0) || !(fy > 0)) throw InvalidParameter("fx/fy", "focal lengths must be positive");
+    if (!(baseline_m > 0)) throw InvalidParameter("baseline_m", "must be positive");
+    if (size.width <= 0 || size.height <= 0) throw InvalidParameter("size", "must be positive");
+    StereoCamera s;
+    s.fx_ = fx, s.fy_ = fy, s.cx_ = cx, s.cy_ = cy, s.baseline_ = baseline_m, s.size_ = size;
+    return s;
+  }
+
+  /// Rectifies a calibrated pair (cv::stereoRectify with CALIB_ZERO_DISPARITY, so that
+  /// both rectified cameras share cx, cy and disparity = x_left - x_right). alpha as in
+  /// stereoRectify: 0 keeps only valid pixels, 1 keeps all source pixels.
+  static StereoCamera from_calibration(const StereoCalibration& c, double alpha = 0) {
+    if (c.image_size.width <= 0 || c.image_size.height <= 0) throw InvalidParameter("image_size", "must be positive");
+    StereoCamera s;
+    s.calibrated_ = true;
+    s.size_ = c.image_size;
+    cv::Mat R1, R2, P1, P2, Q;
+    cv::stereoRectify(c.K1, c.D1, c.K2, c.D2, c.image_size, c.R, c.T, R1, R2, P1, P2, Q, cv::CALIB_ZERO_DISPARITY,
+                      alpha, c.image_size);
+    cv::initUndistortRectifyMap(c.K1, c.D1, R1, P1, c.image_size, CV_16SC2, s.map1_[0], s.map2_[0]);
+    cv::initUndistortRectifyMap(c.K2, c.D2, R2, P2, c.image_size, CV_16SC2, s.map1_[1], s.map2_[1]);
+    s.fx_ = P1.at<double>(0, 0), s.fy_ = P1.at<double>(1, 1);
+    s.cx_ = P1.at<double>(0, 2), s.cy_ = P1.at<double>(1, 2);
+    s.baseline_ = -P2.at<double>(0, 3) / P2.at<double>(0, 0);  // P2 = [f 0 cx -f*B; ...]
+    if (!(s.baseline_ > 0))
+      throw InvalidParameter("T", "the right camera must be to the right of the left one (T.x < 0)");
+    for (int r = 0; r < 3; ++r)
+      for (int k = 0; k < 3; ++k) s.R_CR_.rotation(r, k) = R1.at<double>(k, r);  // R1 maps C -> R
+    s.K_[0] = c.K1, s.K_[1] = c.K2, s.D_[0] = c.D1.clone(), s.D_[1] = c.D2.clone();
+    s.R_[0] = R1, s.R_[1] = R2, s.P_[0] = P1, s.P_[1] = P2;
+    return s;
+  }
+
+  /// Rectifies one frame. left/right: as captured (8-bit, 1 or 3 channels). For an
+  /// already rectified rig the outputs are shallow copies. No allocation once the
+  /// outputs have the right size and type.
+  void rectify(const cv::Mat& left, const cv::Mat& right, cv::Mat& left_rect, cv::Mat& right_rect) const {
+    if (!calibrated_) {
+      left_rect = left;
+      right_rect = right;
+      return;
+    }
+    cv::remap(left, left_rect, map1_[0], map2_[0], cv::INTER_LINEAR);
+    cv::remap(right, right_rect, map1_[1], map2_[1], cv::INTER_LINEAR);
+  }
+
+  /// Maps raw (distorted) pixel coordinates of camera `which` (0 left, 1 right) to the
+  /// rectified image, e.g. for keypoints detected on unrectified frames. Allocates.
+  void rectify_points(int which, const std::vector<cv::Point2f>& raw, std::vector<cv::Point2f>& rect) const {
+    if (which != 0 && which != 1) throw InvalidParameter("which", "0 (left) or 1 (right)");
+    if (!calibrated_) {
+      rect = raw;
+      return;
+    }
+    const auto w = static_cast<std::size_t>(which);
+    cv::undistortPoints(raw, rect, K_[w], D_[w], R_[w], P_[w]);
+  }
+
+  double fx() const noexcept { return fx_; }
+  double fy() const noexcept { return fy_; }
+  double cx() const noexcept { return cx_; }
+  double cy() const noexcept { return cy_; }
+  double baseline() const noexcept { return baseline_; }
+  cv::Size image_size() const noexcept { return size_; }
+  bool needs_rectification() const noexcept { return calibrated_; }
+
+  /// Depth along the rectified optical axis: Z = fx * B / d. NaN for d <= 0.
+  double depth_from_disparity(double d) const noexcept {
+    return d > 0 ? fx_ * baseline_ / d : std::numeric_limits<double>::quiet_NaN();
+  }
+  double disparity_from_depth(double Z) const noexcept {
+    return Z > 0 ? fx_ * baseline_ / Z : std::numeric_limits<double>::quiet_NaN();
+  }
+
+  /// The paper's Eq. 1 in the rectified left camera: Z = depth(x, y),
+  /// X = (x - cx) Z / fx, Y = (y - cy) Z / fy.
+  template <typename Scalar = double>
+  Eigen::Matrix<Scalar, 3, 1> back_project(Scalar x, Scalar y, Scalar Z) const noexcept {
+    return {(x - Scalar(cx_)) * Z / Scalar(fx_), (y - Scalar(cy_)) * Z / Scalar(fy_), Z};
+  }
+  /// Inverse of Eq. 1 (pinhole projection in R); false behind the camera.
+  template <typename Scalar = double>
+  bool project(const Eigen::Matrix<Scalar, 3, 1>& p_R, Scalar& x, Scalar& y) const noexcept {
+    if (!(p_R.z() > 0)) return false;
+    x = Scalar(fx_) * p_R.x() / p_R.z() + Scalar(cx_);
+    y = Scalar(fy_) * p_R.y() / p_R.z() + Scalar(cy_);
+    return true;
+  }
+
+  /// Rectified left camera -> physical left camera (the rectification rotation R1^T).
+  template <typename Scalar = double>
+  Transform<Scalar, frame::C, frame::R> rectified_to_camera() const {
+    Transform<Scalar, frame::C, frame::R> T;
+    T.rotation = R_CR_.rotation.template cast<Scalar>();
+    return T;
+  }
+
+  /// T_WR = T_WB * T_BC * T_CR: rectified left camera -> world for a drone pose.
+  template <typename Scalar = double>
+  Transform<Scalar, frame::W, frame::R> rectified_to_world(const Transform<Scalar, frame::W, frame::B>& T_WB,
+                                                           const Transform<Scalar, frame::B, frame::C>& T_BC) const {
+    return T_WB * T_BC * rectified_to_camera<Scalar>();
+  }
+
+ private:
+  StereoCamera() = default;
+  bool calibrated_ = false;
+  cv::Size size_;
+  double fx_ = 0, fy_ = 0, cx_ = 0, cy_ = 0, baseline_ = 0;
+  cv::Mat map1_[2], map2_[2];
+  cv::Matx33d K_[2];
+  cv::Mat D_[2], R_[2], P_[2];
+  Transform<double, frame::C, frame::R> R_CR_;
+};
+
+}  // namespace act::perception

@@ -1,0 +1,30 @@
+# Perception tests (act::perception: OpenCV). Kept to a few executables: compile time.
+
+# The OpenPose test loads tiny ONNX networks with OpenPose's output layout, written by
+# make_tiny_openpose.py with Debian's python3-onnx (a fixture CTest runs first). Debian's
+# interpreter is tried before PATH's, which may be a pyenv without onnx.
+set(_act_py "")
+foreach(_cand /usr/bin/python3 python3)
+  find_program(_act_py_path NAMES ${_cand} NO_CACHE)
+  if(_act_py_path)
+    execute_process(COMMAND ${_act_py_path} -c "import onnx, numpy" RESULT_VARIABLE _rc OUTPUT_QUIET ERROR_QUIET)
+    if(_rc EQUAL 0)
+      set(_act_py ${_act_py_path})
+      break()
+    endif()
+  endif()
+  unset(_act_py_path)
+endforeach()
+
+act_add_test(NAME test_perception_openpose SOURCES test_perception_openpose.cpp LIBS act::perception)
+if(_act_py)
+  set(_onnx_dir ${CMAKE_CURRENT_BINARY_DIR}/tiny_onnx)
+  add_test(NAME perception_make_tiny_onnx
+           COMMAND ${_act_py} ${CMAKE_CURRENT_SOURCE_DIR}/make_tiny_openpose.py ${_onnx_dir})
+  set_tests_properties(perception_make_tiny_onnx PROPERTIES FIXTURES_SETUP act_tiny_onnx LABELS perception)
+  set_tests_properties(test_perception_openpose PROPERTIES FIXTURES_REQUIRED act_tiny_onnx
+                       ENVIRONMENT "ACT_TINY_ONNX_DIR=${_onnx_dir}")
+else()
+  message(STATUS "act: no python3 with onnx: test_perception_openpose skips its cv::dnn loading part")
+endif()
+
