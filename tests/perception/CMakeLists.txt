@@ -28,3 +28,4 @@ else()
   message(STATUS "act: no python3 with onnx: test_perception_openpose skips its cv::dnn loading part")
 endif()
 
+act_add_test(NAME test_perception_stereo SOURCES test_perception_stereo.cpp LIBS act::perception)

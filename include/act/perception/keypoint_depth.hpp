@@ -112,6 +112,7 @@ enum class DepthStatus : std::uint8_t {
   NoValidDisparity,      ///< too few valid disparities in the window (occlusion, no texture)
   DepthEdge,             ///< the window straddles a depth discontinuity
   OutOfRange,            ///< depth outside [min_depth_m, max_depth_m]
+  FarFromBody,           ///< depth far from the other joints' (background seen through a thin limb)
 };
 
 constexpr std::string_view to_string(DepthStatus s) noexcept {
@@ -123,6 +124,7 @@ constexpr std::string_view to_string(DepthStatus s) noexcept {
     case DepthStatus::NoValidDisparity: return "no valid disparity";
     case DepthStatus::DepthEdge: return "on a depth edge";
     case DepthStatus::OutOfRange: return "depth out of range";
+    case DepthStatus::FarFromBody: return "depth far from the rest of the body";
   }
   return "unknown";
 }

@@ -1,0 +1,353 @@
+// act/perception/stereo_renderer.hpp: a synthetic rectified stereo pair of a person,
+// for tests and for perception in the simulator loop.
+//
+// The body is a set of capsules along the limbs of a 13-joint pose (plus a torso, a head
+// sphere and a pelvis bar), standing on a textured ground plane (z = 0 in W) in front of
+// a textured wall. Every surface carries a solid (3D) value-noise texture evaluated at the
+// hit point in W, so both cameras see the same texture where they see the same point,
+// which is what a stereo matcher relies on; shading is Lambertian (view independent) for
+// the same reason. Rendering is ray casting with the nearest hit kept per ray (a z-buffer
+// by construction), 2x2 supersampled against aliasing, with seeded Gaussian sensor noise,
+// so a given call is deterministic. Outputs: left/right BGR images, the ground-truth depth
+// of the left camera (Z in the rectified frame R) and the ground-truth 2D keypoints.
+#pragma once
+
+#include <act/core/error.hpp>
+#include <act/core/skeleton.hpp>
+#include <act/perception/keypoint_depth.hpp>
+#include <act/perception/stereo_camera.hpp>
+
+#include <opencv2/core.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+namespace act::perception {
+
+struct StereoRendererParams {
+  cv::Size size{752, 480};
+  double fx = 460, fy = 460;    ///< px (about 78 degrees horizontal field of view)
+  double cx = 375.5, cy = 239.5;
+  double baseline_m = 0.25;
+  int supersample = 2;          ///< SxS rays per pixel
+  double noise_sigma = 1.0;     ///< grey levels, per pixel and camera
+  std::uint32_t seed = 1;
+  double wall_distance_m = 14;  ///< horizontal distance of the back wall from the camera
+  double light_elevation_deg = 50;
+  double light_azimuth_deg = 30;  ///< relative to the camera's horizontal forward axis
+
+  void validate() const {
+    if (size.width < 16 || size.height < 16) throw InvalidParameter("StereoRendererParams.size", "at least 16x16");
+    if (!(fx > 0) || !(fy > 0)) throw InvalidParameter("StereoRendererParams.fx", "must be positive");
+    if (!(baseline_m > 0)) throw InvalidParameter("StereoRendererParams.baseline_m", "must be positive");
+    if (supersample < 1 || supersample > 4) throw InvalidParameter("StereoRendererParams.supersample", "1..4");
+    if (!(noise_sigma >= 0)) throw InvalidParameter("StereoRendererParams.noise_sigma", "must be >= 0");
+    if (!(wall_distance_m > 1)) throw InvalidParameter("StereoRendererParams.wall_distance_m", "must be > 1 m");
+  }
+  StereoCamera camera() const { return StereoCamera::rectified(fx, fy, cx, cy, baseline_m, size); }
+};
+
+/// One rendered pair and its ground truth.
+struct RenderedStereoPair {
+  cv::Mat left, right;     ///< CV_8UC3, rectified
+  cv::Mat depth;           ///< CV_32F, Z in R of the left camera at pixel centres (+inf: sky)
+  KeypointPixels keypoints{};  ///< projection of the joints into the left camera
+  JointMask in_view;       ///< projected inside the image, in front of the camera
+  JointMask visible;       ///< in view and not hidden behind another body part
+  std::array<double, kJointCount> joint_depth{};  ///< Z of each joint centre in R
+};
+
+namespace detail {
+
+struct Capsule {
+  Eigen::Vector3d a, b;
+  double r;
+  int part;  ///< tint index
+};
+
+inline double hash01(std::int64_t x, std::int64_t y, std::int64_t z, std::uint32_t seed) noexcept {
+  std::uint64_t h = static_cast<std::uint64_t>(x) * 0x9E3779B97F4A7C15ull ^ static_cast<std::uint64_t>(y) * 0xC2B2AE3D27D4EB4Full ^
+                    static_cast<std::uint64_t>(z) * 0x165667B19E3779F9ull ^ seed;
+  h ^= h >> 31;
+  h *= 0xD6E8FEB86659FD93ull;
+  h ^= h >> 32;
+  return static_cast<double>(h & 0xFFFFFF) / double(0xFFFFFF);
+}
+
+/// Trilinear value noise of one octave with cell size `cell` (m).
+inline double value_noise(const Eigen::Vector3d& p, double cell, std::uint32_t seed) noexcept {
+  const Eigen::Vector3d q = p / cell;
+  const double fx = std::floor(q.x()), fy = std::floor(q.y()), fz = std::floor(q.z());
+  const auto ix = static_cast<std::int64_t>(fx), iy = static_cast<std::int64_t>(fy), iz = static_cast<std::int64_t>(fz);
+  auto s = [](double t) { return t * t * (3 - 2 * t); };
+  const double tx = s(q.x() - fx), ty = s(q.y() - fy), tz = s(q.z() - fz);
+  double v = 0;
+  for (int k = 0; k < 8; ++k) {
+    const int dx = k & 1, dy = (k >> 1) & 1, dz = (k >> 2) & 1;
+    v += (dx ? tx : 1 - tx) * (dy ? ty : 1 - ty) * (dz ? tz : 1 - tz) * hash01(ix + dx, iy + dy, iz + dz, seed);
+  }
+  return v;
+}
+
+/// Solid texture in [0, 1]: three octaves (2, 5, 13 cm), contrast like printed cloth.
+inline double texture(const Eigen::Vector3d& p, std::uint32_t seed) noexcept {
+  const double v = 0.5 * value_noise(p, 0.02, seed) + 0.3 * value_noise(p, 0.05, seed + 1) +
+                   0.2 * value_noise(p, 0.13, seed + 2);
+  return std::clamp(0.5 + 1.6 * (v - 0.5), 0.0, 1.0);
+}
+
+/// Nearest intersection t > 0 of the ray o + t d (|d| = 1) with a capsule; normal out.
+inline bool intersect_capsule(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Capsule& c, double& t,
+                              Eigen::Vector3d& n) noexcept {
+  const Eigen::Vector3d ba = c.b - c.a, oa = o - c.a;
+  const double baba = ba.dot(ba), bard = ba.dot(d), baoa = ba.dot(oa), rdoa = d.dot(oa), oaoa = oa.dot(oa);
+  double a = baba - bard * bard, b = baba * rdoa - baoa * bard, cc = baba * oaoa - baoa * baoa - c.r * c.r * baba;
+  double h = b * b - a * cc;
+  if (baba > 1e-12 && h >= 0 && a > 1e-12) {
+    const double tt = (-b - std::sqrt(h)) / a;
+    const double y = baoa + tt * bard;
+    if (y > 0 && y < baba && tt > 0) {
+      t = tt;
+      n = (oa + tt * d - ba * y / baba).normalized();
+      return true;
+    }
+  }
+  // caps: spheres at a or b
+  bool hit = false;
+  for (const Eigen::Vector3d* e : {&c.a, &c.b}) {
+    const Eigen::Vector3d oc = o - *e;
+    const double bb = oc.dot(d), c2 = oc.dot(oc) - c.r * c.r, hh = bb * bb - c2;
+    if (hh < 0) continue;
+    const double tt = -bb - std::sqrt(hh);
+    if (tt > 0 && (!hit || tt < t)) {
+      t = tt;
+      n = (oc + tt * d) / c.r;
+      hit = true;
+    }
+  }
+  return hit;
+}
+
+}  // namespace detail
+
+/// Renders rectified stereo pairs of a 13-joint pose. Reuses its output buffers.
+class StereoRenderer {
+ public:
+  explicit StereoRenderer(const StereoRendererParams& p = {}) : p_(p) { p.validate(); }
+  const StereoRendererParams& params() const noexcept { return p_; }
+  StereoCamera camera() const { return p_.camera(); }
+
+  /// Limb radius used for a joint's own body part (m): how far the visible surface at
+  /// a keypoint lies in front of the joint centre, at most.
+  static double joint_radius(Joint j) noexcept {
+    switch (j) {
+      case Joint::Head: return 0.11;
+      case Joint::Nose: return 0.03;
+      case Joint::Hip: return 0.14;
+      case Joint::LeftShoulder: case Joint::RightShoulder: return 0.07;
+      case Joint::LeftElbow: case Joint::RightElbow: return 0.05;
+      case Joint::LeftHand: case Joint::RightHand: return 0.04;
+      case Joint::LeftKnee: case Joint::RightKnee: return 0.065;
+      case Joint::LeftFoot: case Joint::RightFoot: return 0.055;
+    }
+    return 0.1;
+  }
+
+  /// Renders `pose` (W, valid joints only are drawn) seen from a rectified left camera at
+  /// T_WR, the right camera baseline_m along R's x axis.
+  void render(const SkeletonFrame<double>& pose, const Transform<double, frame::W, frame::R>& T_WR,
+              RenderedStereoPair& out) {
+    build_body(pose);
+    const StereoCamera cam = camera();
+    const auto T_RW = T_WR.inverse();
+    out.left.create(p_.size, CV_8UC3);
+    out.right.create(p_.size, CV_8UC3);
+    out.depth.create(p_.size, CV_32F);
+    // Ground truth keypoints.
+    out.in_view.reset();
+    out.visible.reset();
+    for (int j = 0; j < kJointCount; ++j) {
+      const auto ju = static_cast<std::size_t>(j);
+      out.keypoints[ju] = {-1.f, -1.f};
+      out.joint_depth[ju] = std::numeric_limits<double>::quiet_NaN();
+      if (!pose.valid.test(ju)) continue;
+      const Eigen::Vector3d pr = T_RW.apply(pose.positions.col(j));
+      double x, y;
+      if (!cam.project(pr, x, y)) continue;
+      out.keypoints[ju] = {static_cast<float>(x), static_cast<float>(y)};
+      out.joint_depth[ju] = pr.z();
+      out.in_view.set(ju, x >= 0 && y >= 0 && x <= p_.size.width - 1 && y <= p_.size.height - 1);
+    }
+    for (int c = 0; c < 2; ++c) {
+      Transform<double, frame::W, frame::R> T = T_WR;
+      T.translation = T_WR.apply(Eigen::Vector3d(c == 0 ? 0.0 : p_.baseline_m, 0, 0));
+      render_view(T, c == 0 ? out.left : out.right, c == 0 ? &out.depth : nullptr, p_.seed + 7919u * static_cast<unsigned>(c));
+    }
+    // Visible: the rendered depth at the joint's pixel is that of its own body part. The
+    // head joint is the top of the head, on the silhouette: its sphere's centre is tested.
+    for (int j = 0; j < kJointCount; ++j) {
+      const auto ju = static_cast<std::size_t>(j);
+      if (!out.in_view.test(ju)) continue;
+      cv::Point2f k = out.keypoints[ju];
+      if (static_cast<Joint>(j) == Joint::Head && head_centre_valid_) {
+        double x, y;
+        if (cam.project(Eigen::Vector3d(T_RW.apply(head_centre_)), x, y) && x >= 0 && y >= 0 && x <= p_.size.width - 1 &&
+            y <= p_.size.height - 1)
+          k = {static_cast<float>(x), static_cast<float>(y)};
+      }
+      const float z = out.depth.at<float>(static_cast<int>(std::lround(k.y)), static_cast<int>(std::lround(k.x)));
+      out.visible.set(ju, std::abs(z - out.joint_depth[ju]) <= joint_radius(static_cast<Joint>(j)) + 0.03);
+    }
+  }
+
+ private:
+  void build_body(const SkeletonFrame<double>& f) {
+    n_caps_ = 0;
+    head_centre_valid_ = false;
+    auto add = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r, int part) {
+      if (n_caps_ < caps_.size()) caps_[n_caps_++] = {a, b, r, part};
+    };
+    auto ok = [&](Joint j) { return f.is_valid(j); };
+    auto P = [&](Joint j) { return Eigen::Vector3d(f.position(j)); };
+    const double limb_r[12] = {0, 0.06, 0.05, 0.04, 0.05, 0.04, 0, 0, 0, 0.055, 0, 0.055};
+    // limbs of kLimbs: arms and shins directly; the thighs from the hip joints below.
+    for (int i = 0; i < kLimbCount; ++i) {
+      const Limb& l = kLimbs[static_cast<std::size_t>(i)];
+      if (limb_r[i] > 0 && ok(l.a) && ok(l.b)) add(P(l.a), P(l.b), limb_r[i], i < 6 ? 1 : 2);
+    }
+    if (ok(Joint::LeftShoulder) && ok(Joint::RightShoulder) && ok(Joint::Hip)) {
+      const Eigen::Vector3d neck = 0.5 * (P(Joint::LeftShoulder) + P(Joint::RightShoulder));
+      const Eigen::Vector3d lat = (P(Joint::LeftShoulder) - P(Joint::RightShoulder)).normalized();
+      const Eigen::Vector3d up = (neck - P(Joint::Hip)).normalized();
+      add(neck - 0.08 * up, P(Joint::Hip) + 0.04 * up, 0.14, 1);  // torso
+      const Eigen::Vector3d lh = P(Joint::Hip) + 0.09 * lat - 0.03 * up, rh = P(Joint::Hip) - 0.09 * lat - 0.03 * up;
+      add(lh, rh, 0.1, 2);  // pelvis
+      if (ok(Joint::LeftKnee)) add(lh, P(Joint::LeftKnee), 0.075, 2);
+      if (ok(Joint::RightKnee)) add(rh, P(Joint::RightKnee), 0.075, 2);
+      if (ok(Joint::Head)) {
+        const Eigen::Vector3d hu = (P(Joint::Head) - neck).normalized();
+        const Eigen::Vector3d hc = P(Joint::Head) - 0.11 * hu;
+        add(hc, hc, 0.11, 3);           // head
+        head_centre_ = hc;
+        head_centre_valid_ = true;
+        add(neck, hc, 0.055, 3);        // neck
+      }
+    }
+    // feet: a short capsule forward of the ankle (towards the toes, along the horizontal
+    // direction the body faces)
+    if (ok(Joint::LeftShoulder) && ok(Joint::RightShoulder)) {
+      const Eigen::Vector3d lat = P(Joint::LeftShoulder) - P(Joint::RightShoulder);
+      const Eigen::Vector3d fwd = Eigen::Vector3d(lat.y(), -lat.x(), 0).normalized();  // left x up
+      for (Joint j : {Joint::LeftFoot, Joint::RightFoot})
+        if (ok(j)) add(P(j) - Eigen::Vector3d(0, 0, 0.03), P(j) + 0.14 * fwd - Eigen::Vector3d(0, 0, 0.05), 0.04, 2);
+    }
+  }
+
+  void render_view(const Transform<double, frame::W, frame::R>& T_WR, cv::Mat& img, cv::Mat* depth,
+                   std::uint32_t noise_seed) {
+    const int S = p_.supersample;
+    const Eigen::Vector3d o = T_WR.translation;
+    const Eigen::Matrix3d& Rm = T_WR.rotation;
+    // Horizontal forward of the camera and the wall plane n . p = w.
+    Eigen::Vector3d fwd = Rm.col(2);
+    fwd.z() = 0;
+    if (fwd.norm() < 1e-6) fwd = Eigen::Vector3d::UnitX();
+    fwd.normalize();
+    const double wall = fwd.dot(o) + p_.wall_distance_m;
+    const double el = p_.light_elevation_deg * frames::pi<double>() / 180,
+                 az = p_.light_azimuth_deg * frames::pi<double>() / 180;
+    const Eigen::Vector3d left_h(-fwd.y(), fwd.x(), 0);
+    const Eigen::Vector3d light =
+        (std::cos(el) * (std::cos(az) * -fwd + std::sin(az) * left_h) + std::sin(el) * Eigen::Vector3d::UnitZ()).normalized();
+    // Image box the body can cover: skip the capsule tests elsewhere.
+    cv::Rect box(0, 0, p_.size.width, p_.size.height);
+    {
+      double x0 = 1e9, y0 = 1e9, x1 = -1e9, y1 = -1e9;
+      bool ok = n_caps_ > 0;
+      const auto T_RW = T_WR.inverse();
+      for (std::size_t i = 0; i < n_caps_ && ok; ++i)
+        for (const Eigen::Vector3d* e : {&caps_[i].a, &caps_[i].b}) {
+          const Eigen::Vector3d pr = T_RW.apply(*e);
+          if (pr.z() < 0.2) { ok = false; break; }
+          const double x = p_.fx * pr.x() / pr.z() + p_.cx, y = p_.fy * pr.y() / pr.z() + p_.cy;
+          const double m = p_.fx * caps_[i].r / pr.z() + 2;
+          x0 = std::min(x0, x - m), x1 = std::max(x1, x + m), y0 = std::min(y0, y - m), y1 = std::max(y1, y + m);
+        }
+      if (ok) {
+        const cv::Rect b(cv::Point(static_cast<int>(std::floor(std::max(x0, -1.0))), static_cast<int>(std::floor(std::max(y0, -1.0)))),
+                         cv::Point(static_cast<int>(std::ceil(std::min(x1, 1e5))) + 1, static_cast<int>(std::ceil(std::min(y1, 1e5))) + 1));
+        box = b & box;
+      } else if (n_caps_ == 0) {
+        box = cv::Rect();
+      }
+    }
+    static const double tint[4][3] = {{0.75, 0.8, 0.85}, {0.35, 0.55, 0.95}, {0.7, 0.45, 0.3}, {0.55, 0.7, 0.9}};
+    for (int y = 0; y < p_.size.height; ++y) {
+      cv::Vec3b* row = img.ptr<cv::Vec3b>(y);
+      float* drow = depth ? depth->ptr<float>(y) : nullptr;
+      for (int x = 0; x < p_.size.width; ++x) {
+        const bool body = box.contains(cv::Point(x, y));
+        Eigen::Vector3d acc = Eigen::Vector3d::Zero();
+        for (int s = -1; s < S * S; ++s) {  // s = -1: the centre ray, for the depth only
+          if (s < 0 && !drow) continue;
+          const double u = s < 0 ? x : x + (s % S + 0.5) / S - 0.5, v = s < 0 ? y : y + (s / S + 0.5) / S - 0.5;
+          const Eigen::Vector3d dr((u - p_.cx) / p_.fx, (v - p_.cy) / p_.fy, 1.0);
+          const Eigen::Vector3d d = (Rm * dr).normalized();
+          double t = std::numeric_limits<double>::infinity();
+          Eigen::Vector3d n(0, 0, 1);
+          int part = -1;
+          if (body)
+            for (std::size_t i = 0; i < n_caps_; ++i) {
+              double tc;
+              Eigen::Vector3d nc;
+              if (detail::intersect_capsule(o, d, caps_[i], tc, nc) && tc < t) t = tc, n = nc, part = caps_[i].part;
+            }
+          if (d.z() < -1e-9) {  // ground z = 0
+            const double tg = -o.z() / d.z();
+            if (tg > 0 && tg < t) t = tg, n = Eigen::Vector3d::UnitZ(), part = 0;
+          }
+          const double dn = d.dot(fwd);
+          if (dn > 1e-9) {
+            const double tw = (wall - fwd.dot(o)) / dn;
+            if (tw > 0 && tw < t) t = tw, n = -fwd, part = 0;
+          }
+          if (s < 0) {
+            drow[x] = std::isfinite(t) ? static_cast<float>(t * d.dot(Rm.col(2))) : std::numeric_limits<float>::infinity();
+            continue;
+          }
+          if (part < 0) {
+            acc += Eigen::Vector3d(0.95, 0.85, 0.8) * 0.9;  // sky
+            continue;
+          }
+          const Eigen::Vector3d hit = o + t * d;
+          const double tex = detail::texture(hit, p_.seed + static_cast<std::uint32_t>(part) * 101u);
+          const double shade = 0.35 + 0.65 * std::max(0.0, n.dot(light));
+          const double a = (0.15 + 0.85 * tex) * shade;
+          acc += a * Eigen::Vector3d(tint[part][0], tint[part][1], tint[part][2]);
+        }
+        acc /= double(S * S);
+        row[x] = cv::Vec3b(static_cast<uchar>(std::clamp(acc.x() * 255, 0.0, 255.0)),
+                           static_cast<uchar>(std::clamp(acc.y() * 255, 0.0, 255.0)),
+                           static_cast<uchar>(std::clamp(acc.z() * 255, 0.0, 255.0)));
+      }
+    }
+    if (p_.noise_sigma > 0) {
+      noise_.create(p_.size, CV_16SC3);
+      cv::RNG rng(noise_seed);
+      rng.fill(noise_, cv::RNG::NORMAL, cv::Scalar::all(0), cv::Scalar::all(p_.noise_sigma));
+      cv::add(img, noise_, img, cv::noArray(), CV_8UC3);
+    }
+  }
+
+  StereoRendererParams p_;
+  std::array<detail::Capsule, 24> caps_{};
+  std::size_t n_caps_ = 0;
+  Eigen::Vector3d head_centre_ = Eigen::Vector3d::Zero();
+  bool head_centre_valid_ = false;
+  cv::Mat noise_;
+};
+
+}  // namespace act::perception

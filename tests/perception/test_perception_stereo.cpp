@@ -1,0 +1,496 @@
+// Stereo camera model (calibration files, rectification, Eq. 1, frames C/B/W), SGBM depth
+// at the keypoints (full frame and fast path) and the skeleton pipeline, end to end on
+// rendered stereo pairs at 3 to 8 m.
+#include <act/perception/skeleton_pipeline.hpp>
+#include <act/perception/stereo_renderer.hpp>
+
+#include <opencv2/core/utility.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <atomic>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <new>
+#include <vector>
+
+// (GCC cannot see that the replaced operator new below is malloc-based.)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#include "check.hpp"
+#include "scene.hpp"
+
+// Counts operator new calls, to check that a warm pipeline frame allocates nothing.
+static std::atomic<long> g_news{0};
+void* operator new(std::size_t n) {
+  ++g_news;
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+using namespace act;
+using namespace act::perception;
+
+namespace {
+
+double median(std::vector<double> v) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+std::string tmp(const char* name) { return (std::filesystem::temp_directory_path() / name).string(); }
+
+// A calibrated rig like the paper's: 752x480, 0.25 m baseline, lens distortion and a
+// slightly rotated right camera (what stereo calibration of a real rig gives).
+StereoCalibration paper_like_calibration() {
+  StereoCalibration c;
+  c.K1 = cv::Matx33d(462, 0, 371, 0, 461, 243, 0, 0, 1);
+  c.K2 = cv::Matx33d(458, 0, 380, 0, 459, 236, 0, 0, 1);
+  c.D1 = (cv::Mat_<double>(1, 5) << -0.28, 0.09, 0.0004, -0.0003, 0);
+  c.D2 = (cv::Mat_<double>(1, 5) << -0.27, 0.08, -0.0002, 0.0005, 0);
+  cv::Rodrigues(cv::Vec3d(0.004, -0.012, 0.003), c.R);
+  c.T = cv::Vec3d(-0.2497, 0.0021, -0.0013);
+  c.image_size = {752, 480};
+  return c;
+}
+
+void test_eq1() {
+  const StereoCamera cam = StereoCamera::rectified(460, 455, 375.5, 239.5, 0.25, {752, 480});
+  // Eq. 1 and its inverse
+  const Eigen::Vector3d p = cam.back_project(500.0, 100.0, 4.0);
+  ACT_CHECK_NEAR(p.z(), 4.0, 1e-12);
+  ACT_CHECK_NEAR(p.x(), (500 - 375.5) * 4.0 / 460, 1e-12);
+  ACT_CHECK_NEAR(p.y(), (100 - 239.5) * 4.0 / 455, 1e-12);
+  double x, y;
+  ACT_CHECK(cam.project(p, x, y));
+  ACT_CHECK_NEAR(x, 500, 1e-9);
+  ACT_CHECK_NEAR(y, 100, 1e-9);
+  ACT_CHECK(!cam.project(Eigen::Vector3d(0, 0, -1), x, y));
+  // Z = f B / d
+  ACT_CHECK_NEAR(cam.depth_from_disparity(23.0), 460 * 0.25 / 23.0, 1e-12);
+  ACT_CHECK_NEAR(cam.disparity_from_depth(cam.depth_from_disparity(17.3)), 17.3, 1e-12);
+  ACT_CHECK(std::isnan(cam.depth_from_disparity(0)) && std::isnan(cam.depth_from_disparity(-1)));
+  ACT_CHECK(num_disparities_for(3.0, 460, 0.25) == 48 && num_disparities_for(0.9, 460, 0.25) == 128);
+  ACT_CHECK_THROWS(StereoCamera::rectified(460, 460, 1, 1, -0.2, {752, 480}), InvalidParameter, "baseline_m");
+}
+
+void test_frames() {
+  const StereoCamera cam = StereoCamera::rectified(460, 460, 375.5, 239.5, 0.25, {752, 480});
+  for (double yaw : {0.0, 0.7, -2.5, 3.0})
+    for (double pitch : {0.0, -0.4, 0.2}) {
+      // A level drone at `yaw` with the camera pitched by `pitch`: the optical frame in W
+      // is frames.hpp's camera_to_world_rotation(yaw, pitch).
+      const Eigen::Vector3d pos(3, -2, 5), offset(0.12, 0.0, -0.05);
+      const auto T_WB = level_pose(pos, yaw);
+      const auto T_BC = forward_camera_mount(pitch, offset);
+      const auto T_WR = cam.rectified_to_world(T_WB, T_BC);
+      ACT_CHECK((T_WR.rotation - frames::camera_to_world_rotation(yaw, pitch)).norm() < 1e-12);
+      ACT_CHECK((T_WR.translation - (pos + frames::body_to_world_rotation(yaw) * offset)).norm() < 1e-12);
+      // A point Z metres down the optical axis is Z along direction_from_yaw_pitch.
+      const Eigen::Vector3d p = T_WR.apply(cam.back_project(cam.cx(), cam.cy(), 6.0));
+      ACT_CHECK((p - T_WR.translation - 6.0 * frames::direction_from_yaw_pitch(yaw, pitch)).norm() < 1e-9);
+      // An image point right of centre is to the camera's right, one below is lower.
+      const Eigen::Vector3d right = T_WR.apply_direction(Eigen::Vector3d::UnitX());
+      ACT_CHECK_NEAR(right.dot(frames::direction_from_yaw_pitch(yaw - frames::pi<double>() / 2, 0.0)), 1.0, 1e-9);
+      ACT_CHECK(T_WR.apply_direction(Eigen::Vector3d::UnitY()).z() < 0);
+      // Inverse and the quaternion pose agree.
+      ACT_CHECK((T_WR.inverse().apply(p) - cam.back_project(cam.cx(), cam.cy(), 6.0)).norm() < 1e-9);
+      const Eigen::Quaterniond q(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
+      ACT_CHECK((drone_pose(pos, q).rotation - T_WB.rotation).norm() < 1e-12);
+      // Body FLU: the camera looks along body x; its right is body -y.
+      ACT_CHECK((forward_camera_mount(0.0).rotation * Eigen::Vector3d::UnitZ() - Eigen::Vector3d::UnitX()).norm() < 1e-12);
+      ACT_CHECK((forward_camera_mount(0.0).rotation * Eigen::Vector3d::UnitX() + Eigen::Vector3d::UnitY()).norm() < 1e-12);
+    }
+  // A pitched airframe (quaternion attitude): pitch of the body adds to the mount's.
+  const Eigen::Quaterniond q = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitY());
+  const auto T = cam.rectified_to_world(drone_pose(Eigen::Vector3d(0, 0, 0), q), forward_camera_mount(-0.2));
+  ACT_CHECK((T.rotation - frames::camera_to_world_rotation(0.3, -0.3)).norm() < 1e-12);
+}
+
+void test_calibration() {
+  const StereoCalibration c = paper_like_calibration();
+  for (const char* name : {"act_calib.yml", "act_calib.xml"}) {
+    save_stereo_calibration(tmp(name), c);
+    const StereoCalibration r = load_stereo_calibration(tmp(name));
+    ACT_CHECK(cv::norm(cv::Mat(r.K1), cv::Mat(c.K1)) < 1e-12 && cv::norm(r.D2, c.D2) < 1e-12);
+    ACT_CHECK(cv::norm(cv::Mat(r.R), cv::Mat(c.R)) < 1e-12 && cv::norm(r.T - c.T) < 1e-12 && r.image_size == c.image_size);
+  }
+  // The two-file form OpenCV's stereo_calib sample writes (M1 ... in one, R T in the other),
+  // T in millimetres, no image size.
+  {
+    cv::FileStorage a(tmp("act_intrinsics.yml"), cv::FileStorage::WRITE);
+    a << "M1" << cv::Mat(c.K1) << "D1" << c.D1 << "M2" << cv::Mat(c.K2) << "D2" << c.D2;
+    a.release();
+    cv::FileStorage b(tmp("act_extrinsics.yml"), cv::FileStorage::WRITE);
+    b << "R" << cv::Mat(c.R) << "T" << cv::Mat(c.T * 1000.0);
+    b.release();
+    CalibrationLoadOptions o;
+    o.translation_to_m = 1e-3;
+    o.default_image_size = {752, 480};
+    const StereoCalibration r = load_stereo_calibration(tmp("act_intrinsics.yml"), tmp("act_extrinsics.yml"), o);
+    ACT_CHECK(cv::norm(r.T - c.T) < 1e-9 && r.image_size == c.image_size);
+    o.translation_to_m = 1.0;
+    ACT_CHECK_THROWS(load_stereo_calibration(tmp("act_intrinsics.yml"), tmp("act_extrinsics.yml"), o), ParseError,
+                     "translation_to_m");
+  }
+  // Rectification: a 3D point seen through the distorted cameras lands on the same
+  // rectified row in both images, and Eq. 1 with Z = f B / d gives it back.
+  const StereoCamera cam = StereoCamera::from_calibration(c);
+  ACT_CHECK_NEAR(cam.baseline(), cv::norm(c.T), 1e-6);
+  ACT_CHECK(cam.needs_rectification());
+  double worst_row = 0, worst_3d = 0;
+  for (const cv::Point3d P : {cv::Point3d(0.3, -0.4, 3.0), cv::Point3d(-1.2, 0.6, 6.0), cv::Point3d(2.0, 1.0, 8.0),
+                              cv::Point3d(0.0, 0.0, 4.5)}) {
+    std::vector<cv::Point2d> pl, pr;
+    cv::projectPoints(std::vector<cv::Point3d>{P}, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), c.K1, c.D1, pl);
+    cv::Vec3d rv;
+    cv::Rodrigues(c.R, rv);
+    cv::projectPoints(std::vector<cv::Point3d>{P}, rv, c.T, c.K2, c.D2, pr);
+    std::vector<cv::Point2f> rl, rr;
+    cam.rectify_points(0, {cv::Point2f(pl[0])}, rl);
+    cam.rectify_points(1, {cv::Point2f(pr[0])}, rr);
+    worst_row = std::max(worst_row, double(std::abs(rl[0].y - rr[0].y)));
+    const double Z = cam.depth_from_disparity(rl[0].x - rr[0].x);
+    const Eigen::Vector3d p_C = cam.rectified_to_camera().apply(cam.back_project<double>(rl[0].x, rl[0].y, Z));
+    worst_3d = std::max(worst_3d, (p_C - Eigen::Vector3d(P.x, P.y, P.z)).norm());
+  }
+  std::cout << "calibrated rig: worst rectified row difference " << worst_row << " px, worst 3D error " << worst_3d << " m\n";
+  ACT_CHECK(worst_row < 0.01);
+  ACT_CHECK(worst_3d < 1e-3);
+  // The maps: a rectified pair is remapped without error, at the calibration's size.
+  cv::Mat L(480, 752, CV_8UC3, cv::Scalar(10, 20, 30)), Lr, Rr;
+  cam.rectify(L, L, Lr, Rr);
+  ACT_CHECK(Lr.size() == cv::Size(752, 480) && Lr.type() == CV_8UC3);
+}
+
+void test_bad_calibration() {
+  ACT_CHECK_THROWS(load_stereo_calibration("/nonexistent/rig.yml"), ParseError, "/nonexistent/rig.yml");
+  { std::ofstream(tmp("act_garbage.yml")) << "%YAML:1.0\nK1: [1, 2\n  : :: ]]\n"; }
+  ACT_CHECK_THROWS(load_stereo_calibration(tmp("act_garbage.yml")), ParseError, "act_garbage.yml");
+  StereoCalibration c = paper_like_calibration();
+  {
+    cv::FileStorage f(tmp("act_noT.yml"), cv::FileStorage::WRITE);
+    f << "image_size" << c.image_size << "K1" << cv::Mat(c.K1) << "D1" << c.D1 << "K2" << cv::Mat(c.K2) << "D2" << c.D2
+      << "R" << cv::Mat(c.R);
+  }
+  ACT_CHECK_THROWS(load_stereo_calibration(tmp("act_noT.yml")), ParseError, "missing field T");
+  {
+    cv::FileStorage f(tmp("act_badK.yml"), cv::FileStorage::WRITE);
+    f << "image_size" << c.image_size << "K1" << cv::Mat::eye(2, 2, CV_64F) << "D1" << c.D1 << "K2" << cv::Mat(c.K2)
+      << "D2" << c.D2 << "R" << cv::Mat(c.R) << "T" << cv::Mat(c.T);
+  }
+  ACT_CHECK_THROWS(load_stereo_calibration(tmp("act_badK.yml")), ParseError, "K1 has the wrong size");
+  {
+    cv::FileStorage f(tmp("act_strK.yml"), cv::FileStorage::WRITE);
+    f << "image_size" << c.image_size << "K1" << "three" << "D1" << c.D1 << "K2" << cv::Mat(c.K2) << "D2" << c.D2 << "R"
+      << cv::Mat(c.R) << "T" << cv::Mat(c.T);
+  }
+  ACT_CHECK_THROWS(load_stereo_calibration(tmp("act_strK.yml")), ParseError, "K1");
+  c.image_size = {0, 0};
+  save_stereo_calibration(tmp("act_nosize.yml"), c);
+  ACT_CHECK_THROWS(load_stereo_calibration(tmp("act_nosize.yml")), ParseError, "image_size");
+  c = paper_like_calibration();
+  c.T = cv::Vec3d(0.25, 0, 0);  // right camera on the left
+  ACT_CHECK_THROWS(StereoCamera::from_calibration(c), InvalidParameter, "T");
+}
+
+// Rendered pairs at 3 to 8 m through the pipeline (ground-truth 2D keypoints, so that
+// what is measured is the depth): disparity at the keypoints against the ground truth,
+// fast path against full frame, and per-joint 3D error of Eq. 1.
+struct DepthStats {
+  std::vector<double> disp_err, fast_vs_full, err3d_surface, err3d_centre;
+  std::array<std::vector<double>, kJointCount> per_joint;
+  int joints = 0, ok = 0;
+};
+
+void depth_at_distance(double D, double azimuth, const SkeletonFrame<double>& pose, DepthStats& st) {
+  StereoRenderer ren;
+  RenderedStereoPair pr;
+  const auto T_WR = test::look_at(pose.position(Joint::Hip), D, azimuth, 1.6);
+  ren.render(pose, T_WR, pr);
+  const StereoCamera cam = ren.camera();
+  Transform<double, frame::W, frame::B> T_WB;  // body = camera here: T_BC = identity
+  T_WB.rotation = T_WR.rotation, T_WB.translation = T_WR.translation;
+  const Transform<double, frame::B, frame::C> T_BC;
+  FixedKeypointDetector det;
+  Person2D gt;
+  gt.pixel = pr.keypoints;
+  gt.valid = pr.visible;
+  gt.confidence.fill(1.f);
+  det.set(gt);
+  SkeletonPipelineParams full_p;
+  full_p.full_frame = true;
+  SkeletonPipeline fast(cam, det, {}, T_BC), full(cam, det, full_p, T_BC);
+  SkeletonResult rf, rs;
+  ACT_CHECK(fast.process(pr.left, pr.right, T_WB, rs) == FrameStatus::Ok);
+  ACT_CHECK(full.process(pr.left, pr.right, T_WB, rf) == FrameStatus::Ok);
+  std::cout << "  D = " << D << " m, azimuth " << azimuth << ": " << fast.estimator().crops_used() << " crops;";
+  const KeypointPixels& probe = fast.probes();  // where the depths were read
+  for (int j = 0; j < kJointCount; ++j) {
+    const auto ju = static_cast<std::size_t>(j);
+    if (!pr.visible.test(ju)) continue;
+    ++st.joints;
+    const auto& f = rs.depth[ju];
+    if (f.status == DepthStatus::Ok && rf.depth[ju].status == DepthStatus::Ok)
+      st.fast_vs_full.push_back(std::abs(f.disparity - rf.depth[ju].disparity));
+    if (f.status != DepthStatus::Ok) {
+      const cv::Point2f q = probe[ju];
+      const float gz = pr.depth.at<float>(static_cast<int>(std::lround(q.y)), static_cast<int>(std::lround(q.x)));
+      std::cout << " " << kJointNames[ju] << ": " << to_string(f.status) << " (disparity " << f.disparity << ", truth "
+                << cam.disparity_from_depth(gz) << ");";
+      continue;
+    }
+    ++st.ok;
+    const cv::Point2f q = probe[ju];
+    const float gz = pr.depth.at<float>(static_cast<int>(std::lround(q.y)), static_cast<int>(std::lround(q.x)));
+    st.disp_err.push_back(std::abs(f.disparity - cam.disparity_from_depth(gz)));
+    const Eigen::Vector3d surface = cam.back_project<double>(pr.keypoints[ju].x, pr.keypoints[ju].y, gz);
+    st.err3d_surface.push_back((rs.camera.positions.col(j) - surface).norm());
+    const double ec = (rs.world.positions.col(j) - pose.positions.col(j)).norm();
+    st.err3d_centre.push_back(ec);
+    st.per_joint[ju].push_back(ec);
+  }
+  std::cout << "\n";
+}
+
+void test_synthetic_depth(const std::vector<SkeletonFrame<double>>& poses, const char* what) {
+  DepthStats st;
+  for (std::size_t i = 0; i < poses.size(); ++i)
+    for (double D : {3.0, 4.5, 6.0, 8.0}) depth_at_distance(D, 0.4 + 2.1 * double(i) + 0.3 * D, poses[i], st);
+  const double share_ok = double(st.ok) / std::max(1, st.joints);
+  std::vector<double> c = st.err3d_centre;
+  std::sort(c.begin(), c.end());
+  const double p90 = c.empty() ? std::nan("") : c[c.size() * 9 / 10];
+  std::cout << std::setprecision(3) << what << ": " << st.ok << "/" << st.joints << " visible joints with depth ("
+            << 100 * share_ok << " %); median |disparity error| " << median(st.disp_err)
+            << " px; median |fast - full| " << median(st.fast_vs_full) << " px over " << st.fast_vs_full.size()
+            << " joints; 3D error median " << median(st.err3d_surface) << " m to the surface, " << median(st.err3d_centre)
+            << " m to the joint centre (90th percentile " << p90 << " m)\n  per joint, median 3D error to the centre (m):";
+  for (int j = 0; j < kJointCount; ++j) {
+    const auto& v = st.per_joint[static_cast<std::size_t>(j)];
+    std::cout << " " << kJointNames[static_cast<std::size_t>(j)] << " " << median(v);
+    // The visible surface lies up to the limb radius in front of the joint centre; on
+    // top of that, SGBM's error at 3 to 8 m.
+    if (!v.empty()) ACT_CHECK(median(v) <= StereoRenderer::joint_radius(static_cast<Joint>(j)) + 0.12);
+  }
+  std::cout << "\n";
+  ACT_CHECK(share_ok >= 0.85);
+  ACT_CHECK(median(st.disp_err) <= 0.25);
+  ACT_CHECK(median(st.fast_vs_full) <= 0.1);
+  ACT_CHECK(median(st.err3d_surface) <= 0.05);
+  ACT_CHECK(median(st.err3d_centre) <= 0.12);
+  ACT_CHECK(p90 <= 0.3);
+}
+
+void test_depth_reasons() {
+  StereoRenderer ren;
+  RenderedStereoPair pr;
+  ren.render(test::walking_pose(), test::look_at({0, 0, 1}, 5, 0.4, 1.6), pr);
+  cv::Mat gl, gr;
+  cv::cvtColor(pr.left, gl, cv::COLOR_BGR2GRAY);
+  cv::cvtColor(pr.right, gr, cv::COLOR_BGR2GRAY);
+  KeypointDepthEstimator est;
+  const StereoCamera cam = ren.camera();
+  KeypointPixels kp = pr.keypoints;
+  JointMask use = pr.visible;
+  use.reset(index(Joint::Nose));                              // not detected
+  kp[index(Joint::LeftHand)] = {60, 200};                     // in the unmatched left band
+  kp[index(Joint::RightHand)] = {800, 200};                   // outside
+  KeypointDepths out;
+  ACT_CHECK(est.compute_at_keypoints(gl, gr, kp, use, cam, out) == FrameStatus::Ok);
+  ACT_CHECK(out[index(Joint::Nose)].status == DepthStatus::NotDetected);
+  ACT_CHECK(out[index(Joint::LeftHand)].status == DepthStatus::OutsideMatchableArea);
+  ACT_CHECK(out[index(Joint::RightHand)].status == DepthStatus::OutsideImage);
+  ACT_CHECK(out[index(Joint::Hip)].status == DepthStatus::Ok);
+  // No texture at all: no valid disparity anywhere.
+  const cv::Mat flat(480, 752, CV_8UC1, cv::Scalar(128));
+  ACT_CHECK(est.compute_at_keypoints(flat, flat, kp, use, cam, out) == FrameStatus::Ok);
+  // (SGBM gives a featureless pair disparity min_disparity = 0, i.e. infinitely far)
+  ACT_CHECK(out[index(Joint::Hip)].status == DepthStatus::NoValidDisparity ||
+            out[index(Joint::Hip)].status == DepthStatus::OutOfRange);
+  for (DepthStatus s : {DepthStatus::Ok, DepthStatus::DepthEdge, DepthStatus::OutOfRange}) ACT_CHECK(!to_string(s).empty());
+  // A tight range rejects a valid depth as out of range.
+  KeypointSamplingParams near;
+  near.max_depth_m = 2.0;
+  KeypointDepthEstimator est2({}, near);
+  ACT_CHECK(est2.compute_at_keypoints(gl, gr, kp, use, cam, out) == FrameStatus::Ok);
+  ACT_CHECK(out[index(Joint::Hip)].status == DepthStatus::OutOfRange);
+  // Bad frames: a status, no throw.
+  cv::Mat d;
+  ACT_CHECK(est.compute_full(cv::Mat(), gr, d) == FrameStatus::EmptyImage);
+  ACT_CHECK(est.compute_full(gl, gr(cv::Rect(0, 0, 700, 480)), d) == FrameStatus::SizeMismatch);
+  ACT_CHECK(est.compute_at_keypoints(pr.left, pr.right, kp, use, cam, out) == FrameStatus::WrongType);
+  // Bad parameters: set-up throws naming the field.
+  SgbmParams bad;
+  bad.num_disparities = 100;
+  ACT_CHECK_THROWS(KeypointDepthEstimator{bad}, InvalidParameter, "num_disparities");
+  bad = {};
+  bad.block_size = 4;
+  ACT_CHECK_THROWS(KeypointDepthEstimator{bad}, InvalidParameter, "block_size");
+  KeypointSamplingParams bs;
+  bs.min_valid = 0;
+  ACT_CHECK_THROWS(KeypointDepthEstimator({}, bs), InvalidParameter, "min_valid");
+}
+
+void test_pipeline() {
+  StereoRenderer ren;
+  RenderedStereoPair pr;
+  const SkeletonFrame<double> pose = test::walking_pose(Eigen::Vector3d(4, 2, 0));
+  // The drone: level, 6 m from the subject, camera pitched 10 degrees down.
+  const double yaw = 2.4, pitch = -0.17;
+  const Eigen::Vector3d drone = pose.position(Joint::Hip) - 6.0 * frames::direction_from_yaw_pitch(yaw, 0.0) +
+                                Eigen::Vector3d(0, 0, 1.0);
+  const auto T_WB = level_pose(drone, yaw);
+  const auto T_BC = forward_camera_mount(pitch, Eigen::Vector3d(0.1, 0.125, 0));
+  const StereoCamera cam = ren.camera();
+  ren.render(pose, cam.rectified_to_world(T_WB, T_BC), pr);
+  FixedKeypointDetector det;
+  Person2D gt;
+  gt.pixel = pr.keypoints;
+  gt.valid = pr.in_view;
+  gt.confidence.fill(0.9f);
+  det.set(gt);
+  SkeletonPipeline pipe(cam, det, {}, T_BC);
+  SkeletonResult res;
+  ACT_CHECK(pipe.process(pr.left, pr.right, T_WB, res) == FrameStatus::Ok);
+  int ok = 0;
+  for (int j = 0; j < kJointCount; ++j) {
+    const auto ju = static_cast<std::size_t>(j);
+    if (!res.world.valid.test(ju)) {
+      std::cout << "  pipeline: " << kJointNames[ju] << ": " << to_string(res.depth[ju].status) << "\n";
+      continue;
+    }
+    ++ok;
+    const double e = (res.world.positions.col(j) - pose.positions.col(j)).norm();
+    ACT_CHECK(e <= StereoRenderer::joint_radius(static_cast<Joint>(j)) + 0.03 + 36.0 / 115.0 * 0.5);
+    // camera and world frames agree through the pose
+    ACT_CHECK((cam.rectified_to_world(T_WB, T_BC).apply(res.camera.positions.col(j)) - res.world.positions.col(j)).norm() < 1e-9);
+  }
+  std::cout << "pipeline at 6 m: " << ok << "/13 joints, mean joint distance to ground truth "
+            << mean_joint_distance(res.world, pose) << " m\n";
+  ACT_CHECK(ok >= 12);
+  ACT_CHECK(mean_joint_distance(res.world, pose) < 0.12);
+
+  // Warm frames allocate nothing (operator new) and keep their buffers.
+  ACT_CHECK(pipe.process(pr.left, pr.right, T_WB, res) == FrameStatus::Ok);
+  const void* grey = pipe.grey_left().data;
+  const long before = g_news.load();
+  bool all_ok = true;  // (checked after counting: a check builds a std::string)
+  for (int i = 0; i < 3; ++i) all_ok = all_ok && pipe.process(pr.left, pr.right, T_WB, res) == FrameStatus::Ok;
+  const long frame_news = g_news.load() - before;
+  // cv::StereoSGBM::compute itself allocates small work objects on every call (OpenCV's
+  // internals); count those on crops of the same sizes: the rest must be zero.
+  long sgbm_news = 0;
+  {
+    cv::Ptr<cv::StereoSGBM> sg = make_sgbm({});
+    sg->setSpeckleWindowSize(0);
+    std::vector<cv::Mat> L, R, D;
+    for (int i = 0; i < pipe.estimator().crops_used(); ++i) {
+      const cv::Rect rc = pipe.estimator().crop(i);
+      L.push_back(pipe.grey_left()(rc).clone());
+      R.push_back(cv::Mat(rc.size(), CV_8UC1, cv::Scalar(0)));
+      D.push_back(cv::Mat(rc.size(), CV_16S));
+      sg->compute(L.back(), R.back(), D.back());  // warm
+    }
+    const long b0 = g_news.load();
+    for (std::size_t i = 0; i < L.size(); ++i) sg->compute(L[i], R[i], D[i]);
+    sgbm_news = 3 * (g_news.load() - b0);
+  }
+  std::cout << "operator new calls in 3 warm frames: " << frame_news << ", of which inside cv::StereoSGBM::compute "
+            << sgbm_news << " (" << pipe.estimator().crops_used() << " crops per frame)\n";
+  ACT_CHECK(all_ok);
+  ACT_CHECK(frame_news == sgbm_news);
+  ACT_CHECK(pipe.grey_left().data == grey);
+
+  // Full-frame mode agrees with the fast path.
+  SkeletonPipelineParams fp;
+  fp.full_frame = true;
+  SkeletonPipeline full(cam, det, fp, T_BC);
+  SkeletonResult rf;
+  ACT_CHECK(full.process(pr.left, pr.right, T_WB, rf) == FrameStatus::Ok && !full.disparity().empty());
+  std::vector<double> dd;
+  for (int j = 0; j < kJointCount; ++j)
+    if (rf.depth[static_cast<std::size_t>(j)].status == DepthStatus::Ok && res.depth[static_cast<std::size_t>(j)].status == DepthStatus::Ok)
+      dd.push_back(std::abs(rf.depth[static_cast<std::size_t>(j)].disparity - res.depth[static_cast<std::size_t>(j)].disparity));
+  ACT_CHECK(median(dd) <= 0.1);
+
+  // Bad frames: statuses, no throw, no valid joint.
+  ACT_CHECK(pipe.process(cv::Mat(), pr.right, T_WB, res) == FrameStatus::EmptyImage && res.world.valid.none());
+  ACT_CHECK(pipe.process(pr.left, pr.right(cv::Rect(0, 0, 700, 480)), T_WB, res) == FrameStatus::SizeMismatch);
+  cv::Mat small;
+  cv::resize(pr.left, small, {376, 240});
+  ACT_CHECK(pipe.process(small, small, T_WB, res) == FrameStatus::SizeMismatch);
+  cv::Mat l16;
+  pr.left.convertTo(l16, CV_16U);
+  ACT_CHECK(pipe.process(l16, l16, T_WB, res) == FrameStatus::WrongType);
+  cv::Mat grey_r;
+  cv::cvtColor(pr.right, grey_r, cv::COLOR_BGR2GRAY);
+  ACT_CHECK(pipe.process(pr.left, grey_r, T_WB, res) == FrameStatus::WrongType);
+  det.clear();
+  ACT_CHECK(pipe.process(pr.left, pr.right, T_WB, res) == FrameStatus::NoPerson && res.world.valid.none());
+  ACT_CHECK(to_string(FrameStatus::NoPerson) == "no person detected");
+}
+
+// The calibrated path: render the rectified views of a distorted, slightly rotated rig,
+// warp them back to raw (distorted) images, and run the pipeline with the calibration.
+void test_calibrated_pipeline() {
+  const StereoCalibration c = paper_like_calibration();
+  const StereoCamera cam = StereoCamera::from_calibration(c);
+  StereoRendererParams rp;
+  rp.fx = cam.fx(), rp.fy = cam.fy(), rp.cx = cam.cx(), rp.cy = cam.cy(), rp.baseline_m = cam.baseline();
+  StereoRenderer ren(rp);
+  RenderedStereoPair pr;
+  const SkeletonFrame<double> pose = test::walking_pose();
+  const double yaw = -0.6;
+  const Eigen::Vector3d drone = pose.position(Joint::Hip) - 5.0 * frames::direction_from_yaw_pitch(yaw, 0.0) +
+                                Eigen::Vector3d(0, 0, 0.6);
+  const auto T_WB = level_pose(drone, yaw);
+  const auto T_BC = forward_camera_mount(-0.1);
+  ren.render(pose, cam.rectified_to_world(T_WB, T_BC), pr);
+  cv::Mat raw[2];
+  for (int k = 0; k < 2; ++k) {
+    std::vector<cv::Point2f> px, rect;
+    for (int y = 0; y < 480; ++y)
+      for (int x = 0; x < 752; ++x) px.emplace_back(float(x), float(y));
+    cam.rectify_points(k, px, rect);
+    cv::Mat mx(480, 752, CV_32F), my(480, 752, CV_32F);
+    for (int i = 0; i < 480 * 752; ++i) mx.at<float>(i) = rect[std::size_t(i)].x, my.at<float>(i) = rect[std::size_t(i)].y;
+    cv::remap(k == 0 ? pr.left : pr.right, raw[k], mx, my, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+  }
+  FixedKeypointDetector det;
+  Person2D gt;
+  gt.pixel = pr.keypoints;  // keypoints in the rectified left image, as the detector sees it
+  gt.valid = pr.in_view;
+  gt.confidence.fill(0.9f);
+  det.set(gt);
+  SkeletonPipeline pipe(cam, det, {}, T_BC);
+  SkeletonResult res;
+  ACT_CHECK(pipe.process(raw[0], raw[1], T_WB, res) == FrameStatus::Ok);
+  std::cout << "calibrated pipeline at 5 m: " << res.world.valid.count() << "/13 joints, mean joint distance "
+            << mean_joint_distance(res.world, pose) << " m\n";
+  ACT_CHECK(res.world.valid.count() >= 11);
+  ACT_CHECK(mean_joint_distance(res.world, pose) < 0.15);
+}
+
+}  // namespace
+
+int main() {
+  cv::setNumThreads(1);
+  test_eq1();
+  test_frames();
+  test_calibration();
+  test_bad_calibration();
+  test_depth_reasons();
+  // Poses: the constructed walking pose, turned to face the camera from several sides.
+  std::vector<SkeletonFrame<double>> poses{test::walking_pose()};
+  test_synthetic_depth(poses, "constructed walking pose");
+  test_pipeline();
+  test_calibrated_pipeline();
+  return test::finish();
+}
