@@ -28,4 +28,5 @@ else()
   message(STATUS "act: no python3 with onnx: test_perception_openpose skips its cv::dnn loading part")
 endif()
 
-act_add_test(NAME test_perception_stereo SOURCES test_perception_stereo.cpp LIBS act::perception)
+# CMU poses are rendered when ACT_MOCAP_DIR is set; the rest runs without data.
+act_add_test(NAME test_perception_stereo SOURCES test_perception_stereo.cpp LIBS act::perception MOCAP)

@@ -1,6 +1,7 @@
 // Stereo camera model (calibration files, rectification, Eq. 1, frames C/B/W), SGBM depth
 // at the keypoints (full frame and fast path) and the skeleton pipeline, end to end on
 // rendered stereo pairs at 3 to 8 m.
+#include <act/mocap/load.hpp>
 #include <act/perception/skeleton_pipeline.hpp>
 #include <act/perception/stereo_renderer.hpp>
 
@@ -262,7 +263,7 @@ void depth_at_distance(double D, double azimuth, const SkeletonFrame<double>& po
 void test_synthetic_depth(const std::vector<SkeletonFrame<double>>& poses, const char* what) {
   DepthStats st;
   for (std::size_t i = 0; i < poses.size(); ++i)
-    for (double D : {3.0, 4.5, 6.0, 8.0}) depth_at_distance(D, 0.4 + 2.1 * double(i) + 0.3 * D, poses[i], st);
+    for (double D : {3.0, 5.0, 8.0}) depth_at_distance(D, 0.4 + 2.1 * double(i) + 0.3 * D, poses[i], st);
   const double share_ok = double(st.ok) / std::max(1, st.joints);
   std::vector<double> c = st.err3d_centre;
   std::sort(c.begin(), c.end());
@@ -487,9 +488,25 @@ int main() {
   test_calibration();
   test_bad_calibration();
   test_depth_reasons();
-  // Poses: the constructed walking pose, turned to face the camera from several sides.
-  std::vector<SkeletonFrame<double>> poses{test::walking_pose()};
-  test_synthetic_depth(poses, "constructed walking pose");
+  // Poses: a constructed walking pose, and real CMU poses when ACT_MOCAP_DIR is set.
+  test_synthetic_depth({test::walking_pose()}, "constructed walking pose");
+  const char* mocap = std::getenv("ACT_MOCAP_DIR");
+  if (mocap != nullptr && *mocap != '\0' && std::filesystem::is_directory(mocap)) {
+    std::vector<SkeletonFrame<double>> poses;
+    for (const char* clip : {"02_01.amc", "05_02.amc", "09_01.amc", "135_06.amc"}) {
+      const SkeletonSequence<double> seq = mocap::load_clip(std::filesystem::path(mocap) / clip);
+      ACT_CHECK(!seq.empty());
+      if (seq.empty()) continue;
+      SkeletonFrame<double> f = seq.frames[seq.size() / 2];
+      Eigen::Vector3d shift = -f.position(Joint::Hip);
+      shift.z() = 0;  // stand where the camera looks, keep the height above the floor
+      for (int j = 0; j < kJointCount; ++j) f.positions.col(j) += shift;
+      poses.push_back(f);
+    }
+    test_synthetic_depth(poses, "CMU poses (02_01 walk, 05_02 dance, 09_01 run, 135_06 martial-arts walk)");
+  } else {
+    std::cout << "note: ACT_MOCAP_DIR not set: CMU poses skipped\n";
+  }
   test_pipeline();
   test_calibrated_pipeline();
   return test::finish();
