@@ -225,10 +225,10 @@ inline KeypointDepthSample sample_keypoint(const cv::Mat& disp16, cv::Point orig
 
 /// Where the fast path matches: margins around each keypoint window.
 struct FastPathParams {
-  int margin_top = 8;     ///< rows above the window, so the top-down aggregation settles
-  int margin_bottom = 4;
-  int margin_right = 8;   ///< columns right of the window (right-to-left aggregation)
-  int margin_left = 8;    ///< columns left of the window beyond the disparity range
+  int margin_top = 4;     ///< rows above the window, so the top-down aggregation settles
+  int margin_bottom = 2;
+  int margin_right = 4;   ///< columns right of the window (right-to-left aggregation)
+  int margin_left = 4;    ///< columns left of the window beyond the disparity range
   bool speckle_filter = false;  ///< speckle sizes in a crop are not those of the frame
 
   void validate() const {

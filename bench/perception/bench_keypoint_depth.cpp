@@ -1,0 +1,128 @@
+// Depth for the 13 keypoints at 752x480 on one core: full-frame SGBM_3WAY (128
+// disparities) against the fast path (SGBM on merged crops around the keypoints), on
+// rendered pairs of a walking person at 3, 5 and 8 m. Each benchmark times every call and
+// reports the median and the 99th percentile; the fast path also its speed-up over the
+// full frame measured in the same run. Both wall-clock and thread CPU time are recorded:
+// on a shared machine (other jobs on the same cores) the CPU time is the cost of the work
+// on one core, the wall time adds the waits for the core.
+//   ./build/bench/perception/bench_perception --benchmark_min_time=2
+#include <act/perception/keypoint_depth.hpp>
+#include <act/perception/stereo_renderer.hpp>
+
+#include <benchmark/benchmark.h>
+#include <opencv2/core/utility.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <ctime>
+#include <map>
+#include <vector>
+
+#include "scene.hpp"
+
+using namespace act;
+using namespace act::perception;
+
+namespace {
+
+struct Scene {
+  cv::Mat left, right;
+  KeypointPixels kp{};
+  JointMask use;
+};
+
+const Scene& scene(int distance_m) {
+  static std::map<int, Scene> cache;
+  auto it = cache.find(distance_m);
+  if (it != cache.end()) return it->second;
+  StereoRenderer ren;
+  RenderedStereoPair pr;
+  const SkeletonFrame<double> pose = test::walking_pose();
+  ren.render(pose, test::look_at(pose.position(Joint::Hip), distance_m, 0.5, 1.6), pr);
+  Scene s;
+  cv::cvtColor(pr.left, s.left, cv::COLOR_BGR2GRAY);
+  cv::cvtColor(pr.right, s.right, cv::COLOR_BGR2GRAY);
+  s.kp = pr.keypoints;
+  s.use = pr.in_view;
+  return cache.emplace(distance_m, s).first->second;
+}
+
+double g_full_median_cpu_ms = 0;
+
+double thread_cpu_ms() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
+}
+
+struct Timer {
+  std::vector<double> wall, cpu;
+  std::chrono::steady_clock::time_point w0;
+  double c0 = 0;
+  void start() {
+    w0 = std::chrono::steady_clock::now();
+    c0 = thread_cpu_ms();
+  }
+  void stop() {
+    cpu.push_back(thread_cpu_ms() - c0);
+    wall.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0).count());
+  }
+};
+
+double pct(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * double(v.size())))];
+}
+
+void report(benchmark::State& st, const Timer& t) {
+  st.counters["cpu_median_ms"] = pct(t.cpu, 0.5);
+  st.counters["cpu_p99_ms"] = pct(t.cpu, 0.99);
+  st.counters["wall_median_ms"] = pct(t.wall, 0.5);
+  st.counters["wall_p99_ms"] = pct(t.wall, 0.99);
+  if (g_full_median_cpu_ms > 0) st.counters["cpu_speedup_vs_full"] = g_full_median_cpu_ms / pct(t.cpu, 0.5);
+}
+
+void BM_FullFrameSgbm3Way128(benchmark::State& st) {
+  cv::setNumThreads(1);
+  const Scene& s = scene(static_cast<int>(st.range(0)));
+  const StereoCamera cam = StereoRendererParams{}.camera();
+  KeypointDepthEstimator est;
+  cv::Mat d16;
+  KeypointDepths out;
+  Timer t;
+  for (auto _ : st) {
+    t.start();
+    est.compute_full(s.left, s.right, d16);
+    est.sample(d16, s.kp, s.use, cam, out);
+    t.stop();
+    benchmark::DoNotOptimize(out);
+  }
+  report(st, t);
+  g_full_median_cpu_ms = pct(t.cpu, 0.5);
+}
+
+void BM_FastPath13Keypoints(benchmark::State& st) {
+  cv::setNumThreads(1);
+  const Scene& s = scene(static_cast<int>(st.range(0)));
+  const StereoCamera cam = StereoRendererParams{}.camera();
+  KeypointDepthEstimator est;
+  KeypointDepths out;
+  est.compute_at_keypoints(s.left, s.right, s.kp, s.use, cam, out);  // warm-up: buffers
+  Timer t;
+  for (auto _ : st) {
+    t.start();
+    est.compute_at_keypoints(s.left, s.right, s.kp, s.use, cam, out);
+    t.stop();
+    benchmark::DoNotOptimize(out);
+  }
+  report(st, t);
+  st.counters["crops"] = est.crops_used();
+  st.counters["keypoints"] = static_cast<double>(s.use.count());
+}
+
+}  // namespace
+
+BENCHMARK(BM_FullFrameSgbm3Way128)->Arg(3)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_FastPath13Keypoints)->Arg(3)->Arg(5)->Arg(8)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK_MAIN();
