@@ -22,6 +22,7 @@ if(_act_py)
   add_test(NAME perception_make_tiny_onnx
            COMMAND ${_act_py} ${CMAKE_CURRENT_SOURCE_DIR}/make_tiny_openpose.py ${_onnx_dir})
   set_tests_properties(perception_make_tiny_onnx PROPERTIES FIXTURES_SETUP act_tiny_onnx LABELS perception)
+  set_property(GLOBAL PROPERTY ACT_TINY_ONNX_DIR ${_onnx_dir})  # apps/act_perceive runs on it too
   set_tests_properties(test_perception_openpose PROPERTIES FIXTURES_REQUIRED act_tiny_onnx
                        ENVIRONMENT "ACT_TINY_ONNX_DIR=${_onnx_dir}")
 else()

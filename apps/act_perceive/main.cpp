@@ -1,0 +1,338 @@
+// act_perceive: offline 3D skeletons from a stereo pair (paper Sec. III.A).
+//
+//   act_perceive --left L --right R --calib rig.yml --model pose.onnx [--config x.prototxt]
+//                [--layout coco|mpi] [--poses drone.csv] [--csv out.csv] [--video out.avi]
+//     L, R: two videos, or two image sequences as printf patterns (left_%04d.png).
+//     rig.yml: OpenCV stereo calibration (K1 D1 K2 D2 R T image_size; --calib2 for a split
+//     intrinsics/extrinsics pair). drone.csv: frame,x,y,z,qw,qx,qy,qz (W, body FLU), one
+//     line per frame; without it W is the body frame at the first frame.
+//     Writes one CSV row per frame and joint and an annotated video of the rectified left view.
+//   act_perceive demo --out DIR [--frames N]
+//     Renders a synthetic stereo sequence of a walking person (CMU 02_01 when ACT_MOCAP_DIR
+//     is set), its calibration, runs the pipeline with the ground-truth 2D keypoints, and
+//     writes the figures of docs/perception.md (and the Aloe disparity with --aloe DIR).
+#include <act/perception/openpose_detector.hpp>
+#include <act/perception/skeleton_pipeline.hpp>
+#include <act/perception/stereo_renderer.hpp>
+
+#include <CLI/CLI.hpp>
+#include <opencv2/core/utility.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <sstream>
+
+#include "scene.hpp"
+
+#if __has_include(<act/mocap/load.hpp>)
+#include <act/mocap/load.hpp>
+#define ACT_PERCEIVE_HAS_MOCAP 1
+#endif
+
+using namespace act;
+using namespace act::perception;
+namespace fs = std::filesystem;
+
+namespace {
+
+const cv::Scalar kOk(60, 220, 60), kBad(40, 40, 230);
+
+void draw(cv::Mat& img, const SkeletonResult& r) {
+  const Person2D& p = r.keypoints;
+  for (const Limb& l : kLimbs) {
+    const auto a = static_cast<std::size_t>(index(l.a)), b = static_cast<std::size_t>(index(l.b));
+    if (p.valid.test(a) && p.valid.test(b)) cv::line(img, p.pixel[a], p.pixel[b], cv::Scalar(255, 200, 0), 2, cv::LINE_AA);
+  }
+  for (int j = 0; j < kJointCount; ++j) {
+    const auto ju = static_cast<std::size_t>(j);
+    if (!p.valid.test(ju)) continue;
+    const bool ok = r.world.valid.test(ju);
+    cv::circle(img, p.pixel[ju], 4, ok ? kOk : kBad, -1, cv::LINE_AA);
+    if (ok) {
+      char t[32];
+      std::snprintf(t, sizeof t, "%.2f", r.camera.positions(2, j));
+      cv::putText(img, t, p.pixel[ju] + cv::Point2f(6, -4), cv::FONT_HERSHEY_SIMPLEX, 0.35, kOk, 1, cv::LINE_AA);
+    }
+  }
+  cv::putText(img, std::string(to_string(r.status)), {8, 18}, cv::FONT_HERSHEY_SIMPLEX, 0.5,
+              r.status == FrameStatus::Ok ? kOk : kBad, 1, cv::LINE_AA);
+}
+
+void write_csv_header(std::ostream& o) {
+  o << "frame,status,joint,u,v,confidence,disparity,x_R,y_R,z_R,x_W,y_W,z_W,reason\n";
+}
+void write_csv(std::ostream& o, int frame, const SkeletonResult& r) {
+  for (int j = 0; j < kJointCount; ++j) {
+    const auto ju = static_cast<std::size_t>(j);
+    const bool det = r.keypoints.valid.test(ju);
+    o << frame << ',' << to_string(r.status) << ',' << kJointNames[ju] << ',';
+    if (det) o << r.keypoints.pixel[ju].x << ',' << r.keypoints.pixel[ju].y << ',' << r.keypoints.confidence[ju];
+    else o << ",,";
+    o << ',' << (std::isnan(r.depth[ju].disparity) ? std::string() : std::to_string(r.depth[ju].disparity));
+    for (const auto* f : {&r.camera, &r.world})
+      for (int k = 0; k < 3; ++k) o << ',' << (f->valid.test(ju) ? std::to_string(f->positions(k, j)) : std::string());
+    o << ',' << (r.status == FrameStatus::Ok ? to_string(r.depth[ju].status) : to_string(r.status)) << '\n';
+  }
+}
+
+std::map<int, Transform<double, frame::W, frame::B>> read_poses(const std::string& file) {
+  std::map<int, Transform<double, frame::W, frame::B>> m;
+  std::ifstream in(file);
+  if (!in) throw ParseError(file, 0, "cannot open drone pose file");
+  std::string line;
+  std::size_t n = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    if (line.empty() || line[0] == '#' || std::isalpha(static_cast<unsigned char>(line[0]))) continue;
+    std::replace(line.begin(), line.end(), ',', ' ');
+    std::istringstream s(line);
+    int f;
+    double x, y, z, qw, qx, qy, qz;
+    if (!(s >> f >> x >> y >> z >> qw >> qx >> qy >> qz))
+      throw ParseError(file, n, "expected frame,x,y,z,qw,qx,qy,qz");
+    m[f] = drone_pose(Eigen::Vector3d(x, y, z), Eigen::Quaterniond(qw, qx, qy, qz));
+  }
+  return m;
+}
+
+int run(const std::string& left, const std::string& right, const std::string& calib, const std::string& calib2,
+        double t_scale, const std::string& model, const std::string& config, const std::string& layout,
+        const std::string& poses_file, const std::string& csv, const std::string& video, double mount_pitch_deg,
+        bool full_frame) {
+  if (left.empty() || right.empty() || calib.empty()) {
+    std::cerr << "act_perceive: need --left, --right and --calib (see --help)\n";
+    return 2;
+  }
+  if (model.empty()) {
+    std::cerr << "act_perceive: no OpenPose model given: pass --model pose.onnx, or --model "
+                 "pose_iter_440000.caffemodel --config pose_deploy_linevec.prototxt (COCO-18; --layout mpi for "
+                 "MPI-15).\n  "
+              << OpenPoseDetector::missing_model_text() << "\n";
+    return 2;
+  }
+  CalibrationLoadOptions lo;
+  lo.translation_to_m = t_scale;
+  const StereoCamera cam = StereoCamera::from_calibration(load_stereo_calibration(calib, calib2, lo));
+  OpenPoseParams op;
+  op.layout = layout == "mpi" ? OpenPoseLayout::Mpi15 : OpenPoseLayout::Coco18;
+  OpenPoseDetector det(model, config, op, cam.image_size());
+  SkeletonPipelineParams pp;
+  pp.full_frame = full_frame;
+  SkeletonPipeline pipe(cam, det, pp, forward_camera_mount(mount_pitch_deg * frames::pi<double>() / 180));
+  const auto poses = poses_file.empty() ? std::map<int, Transform<double, frame::W, frame::B>>{} : read_poses(poses_file);
+
+  cv::VideoCapture L(left), R(right);
+  if (!L.isOpened()) throw ParseError(left, 0, "cannot open the left video or image sequence");
+  if (!R.isOpened()) throw ParseError(right, 0, "cannot open the right video or image sequence");
+  std::ofstream out;
+  if (!csv.empty()) {
+    out.open(csv);
+    if (!out) throw ParseError(csv, 0, "cannot write");
+    write_csv_header(out);
+  }
+  cv::VideoWriter vw;
+  cv::Mat l, r, ann;
+  SkeletonResult res;
+  int frame = 0, ok_frames = 0, joints = 0;
+  Transform<double, frame::W, frame::B> T_WB;
+  while (L.read(l) && R.read(r)) {
+    if (auto it = poses.find(frame); it != poses.end()) T_WB = it->second;
+    else if (!poses.empty()) std::cerr << "frame " << frame << ": no drone pose, keeping the last one\n";
+    pipe.process(l, r, T_WB, res);
+    ok_frames += res.status == FrameStatus::Ok;
+    joints += static_cast<int>(res.world.valid.count());
+    if (out) write_csv(out, frame, res);
+    if (!video.empty()) {
+      const cv::Mat& base = pipe.rectified_left().empty() ? l : pipe.rectified_left();
+      if (base.channels() == 1) cv::cvtColor(base, ann, cv::COLOR_GRAY2BGR);
+      else base.copyTo(ann);
+      draw(ann, res);
+      if (!vw.isOpened()) {
+        vw.open(video, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 25, ann.size());
+        if (!vw.isOpened()) throw ParseError(video, 0, "cannot write the video (MJPG .avi)");
+      }
+      vw.write(ann);
+    }
+    ++frame;
+  }
+  std::cout << "act_perceive: " << frame << " frames, " << ok_frames << " with a person, " << joints
+            << " joints with a 3D position" << (csv.empty() ? "" : ", CSV: " + csv)
+            << (video.empty() ? "" : ", video: " + video) << "\n";
+  return frame > 0 ? 0 : 1;
+}
+
+// ---- demo: synthetic sequence, calibration, figures --------------------------------
+
+cv::Mat colour_disparity(const cv::Mat& d16, int num_disp) {
+  cv::Mat v, c;
+  d16.convertTo(v, CV_8U, 255.0 / (num_disp * 16.0));
+  cv::applyColorMap(v, c, cv::COLORMAP_TURBO);
+  c.setTo(cv::Scalar(0, 0, 0), d16 < 0);
+  return c;
+}
+
+// Side-by-side orthographic views (front: x-z, side: y-z, in the body's frame) of the
+// ground-truth and the reconstructed skeleton.
+cv::Mat skeleton_figure(const SkeletonFrame<double>& gt, const SkeletonFrame<double>& est, double view_yaw) {
+  const int W = 760, H = 480;
+  cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
+  Eigen::Vector3d c;
+  centroid(gt, c);
+  const Eigen::Matrix3d Rz = Eigen::AngleAxisd(-view_yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  for (int v = 0; v < 2; ++v) {
+    const int ox = v * W / 2 + W / 4, oy = H - 40;
+    const double s = 220;  // px per metre
+    auto P = [&](const Eigen::Vector3d& p) {
+      const Eigen::Vector3d q = Rz * (p - Eigen::Vector3d(c.x(), c.y(), 0));
+      return cv::Point2f(static_cast<float>(ox + s * (v == 0 ? q.y() : q.x())), static_cast<float>(oy - s * q.z()));
+    };
+    cv::line(img, {v * W / 2 + 20, oy}, {v * W / 2 + W / 2 - 20, oy}, cv::Scalar(180, 180, 180), 1);
+    cv::putText(img, v == 0 ? "view along the camera axis" : "side view", {v * W / 2 + 20, 24}, cv::FONT_HERSHEY_SIMPLEX,
+                0.55, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+    for (const auto* f : {&gt, &est}) {
+      const cv::Scalar col = f == &gt ? cv::Scalar(160, 160, 160) : cv::Scalar(200, 90, 0);
+      const int th = f == &gt ? 5 : 2;
+      for (const Limb& l : kLimbs)
+        if (f->is_valid(l.a) && f->is_valid(l.b)) cv::line(img, P(f->position(l.a)), P(f->position(l.b)), col, th, cv::LINE_AA);
+      for (int j = 0; j < kJointCount; ++j)
+        if (f->valid.test(static_cast<std::size_t>(j))) cv::circle(img, P(f->positions.col(j)), th + 1, col, -1, cv::LINE_AA);
+    }
+  }
+  cv::putText(img, "grey: ground truth (joint centres)   blue: stereo reconstruction", {20, H - 12},
+              cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  return img;
+}
+
+int demo(const std::string& out_dir, int frames, const std::string& aloe) {
+  fs::create_directories(out_dir);
+  cv::setNumThreads(1);
+  // The pose: CMU 02_01 (walk) when the clips are here, else the constructed one.
+  std::vector<SkeletonFrame<double>> poses;
+  std::string source = "constructed walking pose";
+#ifdef ACT_PERCEIVE_HAS_MOCAP
+  if (const char* dir = std::getenv("ACT_MOCAP_DIR"); dir != nullptr && *dir && fs::exists(fs::path(dir) / "02_01.amc")) {
+    const auto seq = mocap::load_clip(fs::path(dir) / "02_01.amc");
+    for (int i = 0; i < frames; ++i) poses.push_back(seq.frames[std::min(seq.size() - 1, seq.size() / 3 + 5 * std::size_t(i))]);
+    source = "CMU 02_01 (walk)";
+  }
+#endif
+  if (poses.empty())
+    for (int i = 0; i < frames; ++i) poses.push_back(test::walking_pose(Eigen::Vector3d(0.05 * i, 0, 0)));
+  // A calibrated rig like the paper's; the renderer draws its rectified views.
+  StereoCalibration calib;
+  calib.K1 = calib.K2 = cv::Matx33d(460, 0, 375.5, 0, 460, 239.5, 0, 0, 1);
+  calib.T = cv::Vec3d(-0.25, 0, 0);
+  save_stereo_calibration(out_dir + "/calibration.yml", calib);
+  const StereoCamera cam = StereoCamera::from_calibration(calib);
+  StereoRendererParams rp;
+  rp.fx = cam.fx(), rp.fy = cam.fy(), rp.cx = cam.cx(), rp.cy = cam.cy(), rp.baseline_m = cam.baseline();
+  StereoRenderer ren(rp);
+  Eigen::Vector3d hip0 = poses[0].position(Joint::Hip);
+  // The drone 5 m in front of the subject, 30 degrees off its facing direction, at 1.6 m.
+  const Eigen::Vector3d lat = poses[0].position(Joint::LeftShoulder) - poses[0].position(Joint::RightShoulder);
+  const double facing = std::atan2(-lat.x(), lat.y()), D = 5.0;  // forward = left x up
+  const Eigen::Vector3d drone = Eigen::Vector3d(hip0.x(), hip0.y(), 1.6) + D * frames::direction_from_yaw_pitch(facing + 0.5, 0.0);
+  const double yaw = facing + 0.5 + frames::pi<double>();
+  const auto T_WB = level_pose(drone, yaw);
+  const auto T_BC = forward_camera_mount(-0.12);
+  FixedKeypointDetector det;
+  SkeletonPipelineParams pp;
+  pp.full_frame = true;
+  SkeletonPipeline pipe(cam, det, pp, T_BC);
+  RenderedStereoPair pr;
+  SkeletonResult res;
+  double err = 0;
+  for (int i = 0; i < frames; ++i) {
+    ren.render(poses[static_cast<std::size_t>(i)], cam.rectified_to_world(T_WB, T_BC), pr);
+    char name[64];
+    std::snprintf(name, sizeof name, "/left_%03d.png", i);
+    cv::imwrite(out_dir + name, pr.left);
+    std::snprintf(name, sizeof name, "/right_%03d.png", i);
+    cv::imwrite(out_dir + name, pr.right);
+    Person2D gt;
+    gt.pixel = pr.keypoints;
+    gt.valid = pr.in_view;
+    gt.confidence.fill(1.f);
+    det.set(gt);
+    pipe.process(pr.left, pr.right, T_WB, res);
+    err = mean_joint_distance(res.world, poses[static_cast<std::size_t>(i)]);
+  }
+  // Figures of the last frame.
+  cv::Mat pair;
+  cv::hconcat(pr.left, pr.right, pair);
+  cv::imwrite(out_dir + "/stereo_pair.png", pair);
+  cv::Mat disp = colour_disparity(pipe.disparity(), pp.sgbm.num_disparities), ann = pr.left.clone();
+  draw(ann, res);
+  cv::Mat top;
+  cv::hconcat(ann, disp, top);
+  cv::imwrite(out_dir + "/disparity.png", top);
+  cv::imwrite(out_dir + "/skeleton.png", skeleton_figure(poses.back(), res.world, yaw));
+  std::cout << "act_perceive demo: " << source << ", " << frames << " frames at " << D << " m; last frame "
+            << res.world.valid.count() << "/13 joints, mean joint distance to ground truth " << err << " m; wrote "
+            << out_dir << "/{left,right}_NNN.png, calibration.yml, stereo_pair.png, disparity.png, skeleton.png\n";
+  if (!aloe.empty()) {
+    const cv::Mat L0 = cv::imread(aloe + "/aloeL.jpg", cv::IMREAD_GRAYSCALE), R0 = cv::imread(aloe + "/aloeR.jpg", cv::IMREAD_GRAYSCALE),
+                  G0 = cv::imread(aloe + "/aloeGT.png", cv::IMREAD_UNCHANGED);
+    if (L0.empty() || R0.empty() || G0.empty()) throw ParseError(aloe, 0, "no aloeL.jpg / aloeR.jpg / aloeGT.png");
+    const double s = 752.0 / L0.cols;
+    const cv::Size sz(752, static_cast<int>(std::lround(L0.rows * s)));
+    cv::Mat L, R, G, d16, g16;
+    cv::resize(L0, L, sz, 0, 0, cv::INTER_AREA);
+    cv::resize(R0, R, sz, 0, 0, cv::INTER_AREA);
+    cv::resize(G0, G, sz, 0, 0, cv::INTER_NEAREST);
+    KeypointDepthEstimator est;
+    est.compute_full(L, R, d16);
+    G.convertTo(g16, CV_16S, 16.0 * s);
+    g16.setTo(-16, G == 0);
+    cv::Mat a, b, row;
+    cv::cvtColor(L, a, cv::COLOR_GRAY2BGR);
+    cv::hconcat(std::vector<cv::Mat>{a, colour_disparity(d16, 128), colour_disparity(g16, 128)}, row);
+    cv::resize(row, row, {}, 0.6, 0.6, cv::INTER_AREA);
+    cv::imwrite(out_dir + "/aloe.png", row);
+    std::cout << "wrote " << out_dir << "/aloe.png (left, SGBM_3WAY, ground truth)\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"act_perceive: 3D skeletons from a stereo pair (SGBM depth at OpenPose keypoints)"};
+  std::string left, right, calib, calib2, model, config, layout = "coco", poses, csv, video;
+  double t_scale = 1.0, pitch_deg = 0;
+  bool full = false;
+  app.add_option("--left", left, "left video or image sequence (printf pattern, e.g. left_%04d.png)");
+  app.add_option("--right", right, "right video or image sequence");
+  app.add_option("--calib", calib, "OpenCV stereo calibration (YAML/XML: K1 D1 K2 D2 R T image_size)");
+  app.add_option("--calib2", calib2, "second calibration file (extrinsics, when split as stereo_calib writes)");
+  app.add_option("--t-scale", t_scale, "multiply T by this to get metres (1e-3 for mm)");
+  app.add_option("--model", model, "OpenPose network: .onnx, or .caffemodel with --config");
+  app.add_option("--config", config, "Caffe .prototxt of the model");
+  app.add_option("--layout", layout, "model output layout")->check(CLI::IsMember({"coco", "mpi"}));
+  app.add_option("--poses", poses, "drone poses CSV: frame,x,y,z,qw,qx,qy,qz (W, body FLU)");
+  app.add_option("--mount-pitch-deg", pitch_deg, "camera pitch on the body (up positive)");
+  app.add_option("--csv", csv, "output: one row per frame and joint");
+  app.add_option("--video", video, "output: annotated rectified left view (MJPG .avi)");
+  app.add_flag("--full-frame", full, "full-frame SGBM instead of the keypoint fast path");
+  auto* demo_cmd = app.add_subcommand("demo", "render a synthetic stereo sequence and write the docs figures");
+  std::string out_dir = "perception_demo", aloe;
+  int frames = 3;
+  demo_cmd->add_option("--out", out_dir, "output directory");
+  demo_cmd->add_option("--frames", frames, "frames to render")->check(CLI::Range(1, 500));
+  demo_cmd->add_option("--aloe", aloe, "directory of the Middlebury Aloe pair: also write aloe.png");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (*demo_cmd) return demo(out_dir, frames, aloe);
+    return run(left, right, calib, calib2, t_scale, model, config, layout, poses, csv, video, pitch_deg, full);
+  } catch (const std::exception& e) {
+    std::cerr << "act_perceive: " << e.what() << "\n";
+    return 1;
+  }
+}
