@@ -267,11 +267,13 @@ int demo(const std::string& out_dir, int frames, const std::string& aloe) {
   // Figures of the last frame.
   cv::Mat pair;
   cv::hconcat(pr.left, pr.right, pair);
+  cv::resize(pair, pair, {}, 0.5, 0.5, cv::INTER_AREA);  // (figure size)
   cv::imwrite(out_dir + "/stereo_pair.png", pair);
   cv::Mat disp = colour_disparity(pipe.disparity(), pp.sgbm.num_disparities), ann = pr.left.clone();
   draw(ann, res);
   cv::Mat top;
   cv::hconcat(ann, disp, top);
+  cv::resize(top, top, {}, 0.75, 0.75, cv::INTER_AREA);
   cv::imwrite(out_dir + "/disparity.png", top);
   cv::imwrite(out_dir + "/skeleton.png", skeleton_figure(poses.back(), res.world, yaw));
   std::cout << "act_perceive demo: " << source << ", " << frames << " frames at " << D << " m; last frame "

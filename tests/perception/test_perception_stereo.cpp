@@ -316,6 +316,27 @@ void test_depth_reasons() {
   ACT_CHECK(out[index(Joint::Hip)].status == DepthStatus::NoValidDisparity ||
             out[index(Joint::Hip)].status == DepthStatus::OutOfRange);
   for (DepthStatus s : {DepthStatus::Ok, DepthStatus::DepthEdge, DepthStatus::OutOfRange}) ACT_CHECK(!to_string(s).empty());
+  // sample_keypoint on a made-up disparity map: sub-pixel median, a depth edge, too few valid.
+  {
+    cv::Mat d(480, 752, CV_16S, cv::Scalar(16 * 20 + 8));  // 20.5 px
+    for (int y = 0; y < 480; ++y)
+      for (int x = 400; x < 752; ++x) d.at<short>(y, x) = 16 * 40;  // a nearer surface right of x = 400
+    d.at<short>(300, 200) = 16 * 90;                                   // one outlier in a window
+    const SgbmParams sg;
+    const KeypointSamplingParams sp;
+    ACT_CHECK_NEAR(sample_keypoint(d, {0, 0}, {200.3f, 299.6f}, sg, sp, cam, d.size()).disparity, 20.5, 1e-6);
+    ACT_CHECK(sample_keypoint(d, {0, 0}, {200.3f, 299.6f}, sg, sp, cam, d.size()).status == DepthStatus::Ok);
+    ACT_CHECK_NEAR(sample_keypoint(d, {0, 0}, {200.f, 300.f}, sg, sp, cam, d.size()).depth, cam.depth_from_disparity(20.5), 1e-4);
+    // two surfaces in the window: the median is that of the one covering most of it
+    ACT_CHECK_NEAR(sample_keypoint(d, {0, 0}, {399.6f, 100.f}, sg, sp, cam, d.size()).disparity, 40.0, 1e-6);
+    ACT_CHECK_NEAR(sample_keypoint(d, {0, 0}, {398.4f, 100.f}, sg, sp, cam, d.size()).disparity, 20.5, 1e-6);
+    // no surface dominates (values spread over 25 px): rejected
+    for (int y = 90; y < 110; ++y)
+      for (int x = 250; x < 270; ++x) d.at<short>(y, x) = static_cast<short>(16 * (10 + 5 * (x % 5) + (y % 5)));
+    ACT_CHECK(sample_keypoint(d, {0, 0}, {260.f, 100.f}, sg, sp, cam, d.size()).status == DepthStatus::DepthEdge);
+    d(cv::Rect(150, 50, 20, 20)).setTo(-16);  // unmatched
+    ACT_CHECK(sample_keypoint(d, {0, 0}, {160.f, 60.f}, sg, sp, cam, d.size()).status == DepthStatus::NoValidDisparity);
+  }
   // A tight range rejects a valid depth as out of range.
   KeypointSamplingParams near;
   near.max_depth_m = 2.0;

@@ -11,8 +11,9 @@
 //
 // Robust sampling: the disparity at a keypoint is the median of the valid disparities in
 // a (2r+1)^2 window (SGBM's own sub-pixel values, 1/16 px), which ignores the few
-// mismatches a single pixel can hold; a window whose values spread over a depth edge
-// (a wrist against the background) is rejected rather than averaged across the edge.
+// mismatches a single pixel can hold and, where the window straddles an edge, takes the
+// surface that covers most of it; a window where no surface dominates (median absolute
+// deviation above max_mad_px) is rejected rather than averaged across surfaces.
 #pragma once
 
 #include <act/core/error.hpp>
@@ -88,7 +89,7 @@ inline cv::Ptr<cv::StereoSGBM> make_sgbm(const SgbmParams& p) {
 struct KeypointSamplingParams {
   int window_radius = 2;      ///< median over a (2r+1)^2 window
   int min_valid = 5;          ///< fewer valid disparities in the window: NoValidDisparity
-  double max_mad_px = 1.0;    ///< median absolute deviation above this: DepthEdge
+  double max_mad_px = 1.0;    ///< median absolute deviation above this (no dominant surface): DepthEdge
   double min_depth_m = 0.5;   ///< nearer: OutOfRange
   double max_depth_m = 30.0;  ///< farther (or disparity <= 0): OutOfRange
 
