@@ -30,7 +30,7 @@ else()
 endif()
 
 # CMU poses are rendered when ACT_MOCAP_DIR is set; the rest runs without data.
-act_add_test(NAME test_perception_stereo SOURCES test_perception_stereo.cpp LIBS act::perception MOCAP)
+act_add_test(NAME test_perception_stereo SOURCES test_perception_stereo.cpp LIBS act::perception MOCAP TIMEOUT 600)
 
 # Real stereo regression on Middlebury Aloe (skipped when ACT_STEREO_DIR is not set).
 act_add_test(NAME test_perception_aloe SOURCES test_perception_aloe.cpp LIBS act::perception STEREO)

@@ -129,6 +129,18 @@ void test_one_person() {
   ACT_CHECK(dec.decode(synth_output(dec.layout(), {r}, kNet), kNet, kNet, people) == DetectStatus::Ok);
   ACT_CHECK(people.size() == 1 && !people[0].valid.test(index(Joint::Hip)) && !people[0].valid.test(index(Joint::LeftKnee)) &&
             people[0].valid.test(index(Joint::LeftHand)));
+  // PAFs are directed: forearm fields pointing from the wrist to the elbow do not join them.
+  {
+    cv::Mat out = synth_output(dec.layout(), {p}, kNet);
+    for (std::size_t k : {std::size_t(3), std::size_t(5)})  // limbs relb->rwri, lelb->lwri
+      for (int c : {dec.layout().paf[k].first, dec.layout().paf[k].second}) {
+        cv::Mat ch(out.size[2], out.size[3], CV_32F, out.ptr<float>(0, c));
+        ch *= -1;
+      }
+    ACT_CHECK(dec.decode(out, kNet, kNet, people) == DetectStatus::Ok);
+    ACT_CHECK(people.size() == 1 && !people[0].valid.test(index(Joint::LeftHand)) &&
+              !people[0].valid.test(index(Joint::RightHand)) && people[0].valid.test(index(Joint::LeftElbow)));
+  }
   // Nothing in the maps: nobody.
   ACT_CHECK(dec.decode(synth_output(dec.layout(), {}, kNet), kNet, kNet, people) == DetectStatus::Ok && people.empty());
 }
