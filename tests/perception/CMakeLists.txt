@@ -1,3 +1,6 @@
+if(NOT TARGET act::perception)  # ACT_WITH_OPENCV=OFF
+  return()
+endif()
 # Perception tests (act::perception: OpenCV). Kept to a few executables: compile time.
 
 # The OpenPose test loads tiny ONNX networks with OpenPose's output layout, written by
