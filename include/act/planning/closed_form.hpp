@@ -1,0 +1,142 @@
+// act/planning/closed_form.hpp: the single min-snap segment of every frame, in closed form.
+//
+// Start: the state of the trajectory being flown, fixed up to jerk (C^3 continuity across
+// re-plans). End: the next viewpoint's position and yaw (Eq. 9). Minimising Eq. 8 (k = 4)
+// over degree-7 polynomials leaves 4 unknown coefficients per axis (c4..c7 in normalised
+// time); the end condition supplies 4 linear equations whose inverse is a constant rational
+// 4x4 matrix, written out below. Because c1 = v0 T, c2 = a0 T^2 / 2, c3 = j0 T^3 / 6, every
+// coefficient is a cubic polynomial in T: MinSnapFamily stores those cubics once per frame
+// so each time-stretch (or the exact minimal-time search) costs a few multiply-adds.
+//
+// End conditions:
+//   rest    f(T) = target, f'(T) = f''(T) = f'''(T) = 0: arrive hovering (the DEFAULT).
+//   natural f(T) = target, end derivatives free -> natural boundary conditions
+//           f''''(T) = f^(5)(T) = f^(6)(T) = 0. This is what Eq. 9-11 give when the waypoint
+//           at T is the only end constraint (the paper's literal form).
+//   brake   end position free, f'(T) = f''(T) = f'''(T) = 0 -> natural condition f^(7) = 0:
+//           the min-snap stop, used by the fallback when no segment to the target is safe.
+// Why `rest` is the default: re-planning every frame flies only the first 1/25 s of each
+// segment, but when the next re-plan fails (the paper then "does not move", i.e. keeps
+// flying the committed segment) the committed segment must itself end in a state the
+// drone can hold. A rest-ended segment ends hovering at a certified point; a natural-ended
+// one ends at speed with nothing after it. And `natural` is not even faster: it has the
+// lower snap cost, but it spends it on arriving fast (from rest over d in T its end speed
+// is 7/2 d/T, above the rest-ended peak of 35/16 d/T), so it needs a
+// longer T for the same limits (docs/planning.md measures both).
+#pragma once
+
+#include <act/core/frames.hpp>
+#include <act/planning/drone_state.hpp>
+#include <act/planning/min_snap_segment.hpp>
+
+#include <Eigen/Core>
+
+namespace act::planning {
+
+/// Boundary condition at the end of a segment (see the header comment).
+enum class EndCondition : unsigned char { rest, natural, brake };
+
+inline const char* to_string(EndCondition e) noexcept {
+  switch (e) {
+    case EndCondition::rest: return "rest";
+    case EndCondition::natural: return "natural";
+    case EndCondition::brake: return "brake";
+  }
+  return "?";
+}
+
+/// All min-snap segments from one start to one target, as a function of the duration T:
+/// coefficient j of axis a is sum_m K_a(j, m) T^m (m = 0..3). Fixed size, no allocation.
+template <typename S>
+class MinSnapFamily {
+ public:
+  using CubicsInT = Eigen::Matrix<S, 8, 4>;
+
+  MinSnapFamily() = default;
+  /// Yaw goes from start.yaw to the target yaw along the shortest angle (|delta| <= pi).
+  MinSnapFamily(const DroneState<S>& start, const Vec3<S>& target_position, S target_yaw,
+                EndCondition end = EndCondition::rest) noexcept {
+    reset(start, target_position, target_yaw, end);
+  }
+
+  void reset(const DroneState<S>& start, const Vec3<S>& target_position, S target_yaw,
+             EndCondition end = EndCondition::rest) noexcept {
+    end_ = end;
+    for (int a = 0; a < 3; ++a)
+      K_[a] = cubics(start.position[a], start.velocity[a], start.acceleration[a], start.jerk[a], target_position[a], end);
+    end_yaw_ = start.yaw + frames::wrap_angle(target_yaw - start.yaw);
+    K_[3] = cubics(start.yaw, start.yaw_rate, start.yaw_acceleration, start.yaw_jerk, end_yaw_, end);
+  }
+
+  /// The segment of duration T (T > 0).
+  MinSnapSegment<S> at(S T) const noexcept {
+    const Eigen::Matrix<S, 4, 1> powers(S(1), T, T * T, T * T * T);
+    std::array<Polynomial<S, 7>, 4> axes;
+    for (int a = 0; a < 4; ++a) {
+      const Eigen::Matrix<S, 8, 1> c = K_[a] * powers;
+      for (int j = 0; j < 8; ++j) axes[a].c[j] = c[j];
+    }
+    return MinSnapSegment<S>(axes, T);
+  }
+
+  const CubicsInT& cubics_in_T(int axis) const noexcept { return K_[axis]; }
+  EndCondition end_condition() const noexcept { return end_; }
+  /// The unwrapped end yaw (start.yaw + shortest-angle difference).
+  S end_yaw() const noexcept { return end_yaw_; }
+
+  /// K for one axis from its start value and derivatives and its end value.
+  static CubicsInT cubics(S p0, S v0, S a0, S j0, S pf, EndCondition end) noexcept {
+    CubicsInT K = CubicsInT::Zero();
+    K(0, 0) = p0;
+    K(1, 1) = v0;
+    K(2, 2) = a0 / S(2);
+    K(3, 3) = j0 / S(6);
+    // r: right-hand sides of the end equations, one column per power of T.
+    Eigen::Matrix<S, 4, 4> r = Eigen::Matrix<S, 4, 4>::Zero();
+    Eigen::Matrix<S, 4, 4> Minv;
+    switch (end) {
+      case EndCondition::rest:  // rows: f, f', f'', f''' at tau = 1
+        r.row(0) << pf - p0, -v0, -a0 / S(2), -j0 / S(6);
+        r.row(1) << 0, -v0, -a0, -j0 / S(2);
+        r.row(2) << 0, 0, -a0, -j0;
+        r.row(3) << 0, 0, 0, -j0;
+        Minv << 35, -15, S(5) / 2, -S(1) / 6,  //
+            -84, 39, -7, S(1) / 2,             //
+            70, -34, S(13) / 2, -S(1) / 2,     //
+            -20, 10, -2, S(1) / 6;
+        break;
+      case EndCondition::natural:  // rows: f, f'''', f^(5), f^(6) at tau = 1
+        r.row(0) << pf - p0, -v0, -a0 / S(2), -j0 / S(6);
+        Minv << S(7) / 4, -S(1) / 32, S(1) / 60, -S(1) / 288,    //
+            -S(21) / 20, S(7) / 160, -S(2) / 75, S(1) / 160,      //
+            S(7) / 20, -S(7) / 480, S(7) / 600, -S(1) / 288,      //
+            -S(1) / 20, S(1) / 480, -S(1) / 600, S(1) / 1440;
+        break;
+      case EndCondition::brake:  // rows: f', f'', f''', f^(7) at tau = 1
+        r.row(0) << 0, -v0, -a0, -j0 / S(2);
+        r.row(1) << 0, 0, -a0, -j0;
+        r.row(2) << 0, 0, 0, -j0;
+        Minv << S(5) / 2, -1, S(1) / 8, -S(1) / 2880,  //
+            -3, S(7) / 5, -S(1) / 5, S(1) / 1200,      //
+            1, -S(1) / 2, S(1) / 12, -S(1) / 1440,     //
+            0, 0, 0, S(1) / 5040;
+        break;
+    }
+    K.template bottomRows<4>() = Minv * r;
+    return K;
+  }
+
+ private:
+  std::array<CubicsInT, 4> K_{};
+  EndCondition end_ = EndCondition::rest;
+  S end_yaw_ = S(0);
+};
+
+/// The min-snap segment of duration T from `start` to (target_position, target_yaw).
+template <typename S>
+MinSnapSegment<S> solve_min_snap(const DroneState<S>& start, const Vec3<S>& target_position, S target_yaw, S T,
+                                 EndCondition end = EndCondition::rest) noexcept {
+  return MinSnapFamily<S>(start, target_position, target_yaw, end).at(T);
+}
+
+}  // namespace act::planning

@@ -1,0 +1,144 @@
+// act/planning/feasibility.hpp: certified dynamic-feasibility checks of one segment.
+//
+// Sec. IV.B checks that the Euclidean speed and acceleration stay below vmax and amax on
+// [0, T]. Sampling can miss a peak between samples; these checks cannot. In normalised
+// time the constraints are polynomial inequalities on tau in [0, 1]:
+//   speed      vmax^2 T^2 - |f'(tau)|^2   >= 0   (degree 12)
+//   accel      amax^2 T^4 - |f''(tau)|^2  >= 0   (degree 10)
+//   yaw rate   wmax T -+ f_yaw'(tau)      >= 0   (degree 6, both signs)
+// formed exactly in the Bernstein basis (derivative and product formulas, no sampling)
+// and decided by certify_nonnegative() (bernstein.hpp). A segment is reported feasible
+// only with a proof; a violation comes with a witness time; an undecided case (a peak that
+// touches the limit to within subdivision depth) is reported as a violation. The only
+// permissive slack is kRelativeTolerance = 1e-10 of the squared limit (5e-11 relative on
+// the speed itself, 7.5e-11 m/s at 1.5 m/s), which absorbs floating-point rounding and lets
+// a start state exactly at a limit be planned from.
+#pragma once
+
+#include <act/planning/bernstein.hpp>
+#include <act/planning/drone_state.hpp>
+#include <act/planning/min_snap_segment.hpp>
+
+#include <cmath>
+
+namespace act::planning {
+
+/// Which constraint a segment breaks.
+enum class Violation : unsigned char { none, speed, acceleration, yaw_rate, clearance };
+
+inline const char* to_string(Violation v) noexcept {
+  switch (v) {
+    case Violation::none: return "none";
+    case Violation::speed: return "speed";
+    case Violation::acceleration: return "acceleration";
+    case Violation::yaw_rate: return "yaw_rate";
+    case Violation::clearance: return "clearance";
+  }
+  return "?";
+}
+
+/// Outcome of a certified check.
+template <typename S>
+struct CheckResult {
+  Violation violation = Violation::none;
+  bool undecided = false;  ///< true: no witness, the check could not prove the bound (treated as violated)
+  S time = S(0);           ///< s, where the violation was found (witness or undecided spot)
+  bool ok() const noexcept { return violation == Violation::none; }
+};
+
+/// Slack of every certified check, relative to the squared (or, for yaw rate, plain) limit.
+template <typename S>
+constexpr S kRelativeTolerance = S(1e-10);
+
+namespace detail {
+
+template <typename S>
+std::array<Bernstein<S, 7>, 4> axis_bernstein(const MinSnapSegment<S>& seg) noexcept {
+  std::array<Bernstein<S, 7>, 4> b;
+  for (int a = 0; a < 4; ++a) b[a] = to_bernstein<S, 7>(seg.axis(a));
+  return b;
+}
+
+/// limit2 - sum_a (p_a)^2 in Bernstein form, and the certificate of its sign.
+template <typename S, int N>
+CheckResult<S> certify_norm_bound(const std::array<Bernstein<S, N>, 3>& p, S limit2, Violation kind, S T,
+                                  int depth) noexcept {
+  Bernstein<S, 2 * N> g{};
+  for (int a = 0; a < 3; ++a) {
+    const Bernstein<S, 2 * N> sq = bernstein_product<S, N, N>(p[a], p[a]);
+    for (int i = 0; i <= 2 * N; ++i) g[i] -= sq[i];
+  }
+  for (int i = 0; i <= 2 * N; ++i) g[i] += limit2;
+  CheckResult<S> r;
+  S tau = S(0);
+  const SignCertificate c = certify_nonnegative<S, 2 * N>(g, kRelativeTolerance<S> * limit2, tau, depth);
+  if (c != SignCertificate::nonnegative) {
+    r.violation = kind;
+    r.undecided = c == SignCertificate::undecided;
+    r.time = tau * T;
+  }
+  return r;
+}
+
+}  // namespace detail
+
+/// Certified speed, acceleration and yaw-rate check of a segment. Limits may be +inf
+/// (that bound is then skipped). depth: subdivision depth of the certificate.
+template <typename S>
+CheckResult<S> check_dynamics(const MinSnapSegment<S>& seg, const DynamicLimits<S>& lim, int depth = 20) noexcept {
+  const S T = seg.duration();
+  const auto b = detail::axis_bernstein(seg);
+  std::array<Bernstein<S, 6>, 3> v;
+  for (int a = 0; a < 3; ++a) v[a] = bernstein_derivative<S, 7>(b[a]);
+  if (std::isfinite(lim.max_speed)) {
+    const S l = lim.max_speed * T;
+    const CheckResult<S> r = detail::certify_norm_bound<S, 6>(v, l * l, Violation::speed, T, depth);
+    if (!r.ok()) return r;
+  }
+  if (std::isfinite(lim.max_acceleration)) {
+    std::array<Bernstein<S, 5>, 3> acc;
+    for (int a = 0; a < 3; ++a) acc[a] = bernstein_derivative<S, 6>(v[a]);
+    const S l = lim.max_acceleration * T * T;
+    const CheckResult<S> r = detail::certify_norm_bound<S, 5>(acc, l * l, Violation::acceleration, T, depth);
+    if (!r.ok()) return r;
+  }
+  if (std::isfinite(lim.max_yaw_rate)) {
+    const Bernstein<S, 6> w = bernstein_derivative<S, 7>(b[axis_yaw]);
+    const S l = lim.max_yaw_rate * T;
+    for (int sign = -1; sign <= 1; sign += 2) {
+      Bernstein<S, 6> g;
+      for (int i = 0; i <= 6; ++i) g[i] = l + S(sign) * w[i];
+      S tau = S(0);
+      const SignCertificate c = certify_nonnegative<S, 6>(g, kRelativeTolerance<S> * l, tau, depth);
+      if (c != SignCertificate::nonnegative) {
+        CheckResult<S> r;
+        r.violation = Violation::yaw_rate;
+        r.undecided = c == SignCertificate::undecided;
+        r.time = tau * T;
+        return r;
+      }
+    }
+  }
+  return {};
+}
+
+/// The limit the start state itself breaks, if any; then no segment from it is feasible.
+/// Besides |v0| > vmax, |a0| > amax, |yaw rate| > max, this includes a start *at* a limit
+/// whose derivative points outward (|v0| = vmax with v0.a0 > 0, |a0| = amax with a0.j0 > 0,
+/// yaw rate at its limit with the yaw acceleration pushing further): the norm then grows
+/// right after t = 0 whatever T is. "At" means within kRelativeTolerance, so this test is
+/// conservative by at most that slack.
+template <typename S>
+Violation start_violation(const DroneState<S>& s, const DynamicLimits<S>& lim) noexcept {
+  const S hi = S(1) + kRelativeTolerance<S>, lo = S(1) - kRelativeTolerance<S>;
+  const S v2 = s.velocity.squaredNorm(), vm2 = lim.max_speed * lim.max_speed;
+  const S a2 = s.acceleration.squaredNorm(), am2 = lim.max_acceleration * lim.max_acceleration;
+  const S w = std::abs(s.yaw_rate);
+  if (v2 > vm2 * hi || (v2 >= vm2 * lo && s.velocity.dot(s.acceleration) > S(0))) return Violation::speed;
+  if (a2 > am2 * hi || (a2 >= am2 * lo && s.acceleration.dot(s.jerk) > S(0))) return Violation::acceleration;
+  if (w > lim.max_yaw_rate * hi || (w >= lim.max_yaw_rate * lo && s.yaw_rate * s.yaw_acceleration > S(0)))
+    return Violation::yaw_rate;
+  return Violation::none;
+}
+
+}  // namespace act::planning

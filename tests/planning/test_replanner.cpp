@@ -1,0 +1,187 @@
+// Replanner: structured edge cases, the paper policy's bookkeeping, parameter validation,
+// and the minimal-time mode against the paper policy on the same random cases.
+#include "check.hpp"
+#include "random_cases.hpp"
+
+#include <limits>
+
+using namespace act::planning;
+using V3 = Vec3<double>;
+
+namespace {
+
+ReplanInput<double> far_subject_input() {
+  ReplanInput<double> in;
+  in.start.position = V3(0, 0, 3);
+  in.subject.position = V3(0, 50, 0);
+  return in;
+}
+
+bool dense_ok(const ReplanOutput<double>& out, const ReplanInput<double>& in, const ReplanParameters<double>& p) {
+  return testing::dense_check(out.segment, p.limits, in.subject, p.safety_radius, 2000) == Violation::none;
+}
+
+}  // namespace
+
+int main() {
+  const ReplanParameters<double> paper;
+  const Replanner<double> planner(paper);
+  ReplanParameters<double> exact_p;
+  exact_p.timing = TimingPolicy::minimal_time;
+  const Replanner<double> exact(exact_p);
+  ReplanOutput<double> out;
+
+  // NaN / inf anywhere -> invalid_input, no segment.
+  {
+    const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+    for (int which = 0; which < 5; ++which) {
+      ReplanInput<double> in = far_subject_input();
+      in.target_position = V3(3, 0, 3);
+      if (which == 0) in.start.velocity.x() = nan;
+      if (which == 1) in.target_position.y() = nan;
+      if (which == 2) in.target_yaw = inf;
+      if (which == 3) in.subject.velocity.z() = nan;
+      if (which == 4) in.start.yaw_jerk = -inf;
+      ACT_CHECK(planner.update(in, out) == PlanStatus::invalid_input);
+      ACT_CHECK(exact.update(in, out) == PlanStatus::invalid_input);
+      ACT_CHECK(!has_segment(out.status));
+    }
+  }
+  // Zero distance from rest: a segment that stays put.
+  {
+    ReplanInput<double> in = far_subject_input();
+    in.target_position = in.start.position;
+    ACT_CHECK(planner.update(in, out) == PlanStatus::ok);
+    ACT_CHECK_NEAR(out.segment.duration(), paper.min_duration, 1e-15);
+    ACT_CHECK((out.segment.position(0.02) - in.start.position).norm() < 1e-15);
+    // ... and while flying at 1 m/s: the paper's T0 (trapezoid of 0 m -> min_duration) ignores
+    // the velocity; five stretches of 0.04 s do not reach a feasible T, minimal_time does.
+    in.start.velocity = V3(1, 0, 0);
+    ACT_CHECK(planner.update(in, out) == PlanStatus::infeasible_after_retries);
+    ACT_CHECK(out.retries == 5 && out.violation != Violation::none);
+    ACT_CHECK(exact.update(in, out) == PlanStatus::ok);
+    std::printf("zero distance at 1 m/s: minimal_time T=%.3f\n", out.segment.duration());
+    ACT_CHECK(dense_ok(out, in, paper));
+  }
+  // Tiny and huge distances. 1 km from rest: T0 = 1000/1.5 + 0.6, peak 35/16 d/T needs
+  // T >= 1458.3 s = 2.185 T0, so the paper policy needs exactly 5 stretches (1.2^5 = 2.49).
+  {
+    ReplanInput<double> in = far_subject_input();
+    in.target_position = in.start.position + V3(1e-9, -1e-9, 1e-9);
+    ACT_CHECK(planner.update(in, out) == PlanStatus::ok);
+    in.subject.position = V3(0, -50, 0);
+    in.target_position = in.start.position + V3(0, 1000, 0);
+    in.subject.position = V3(-50, 500, 0);
+    ACT_CHECK(planner.update(in, out) == PlanStatus::ok_after_stretch);
+    ACT_CHECK(out.retries == 5);
+    ACT_CHECK_REL(out.segment.duration(), (1000 / 1.5 + 0.6) * std::pow(1.2, 5), 1e-12);
+    ACT_CHECK(dense_ok(out, in, paper));
+    const double T_paper = out.segment.duration();
+    ACT_CHECK(exact.update(in, out) == PlanStatus::ok);
+    ACT_CHECK(std::abs(out.segment.duration() - 35.0 / 16.0 * 1000 / 1.5) <= 2 * exact_p.time_resolution);
+    ACT_CHECK(out.segment.duration() < T_paper);
+    ACT_CHECK(dense_ok(out, in, paper));
+  }
+  // Start at the limits: at vmax toward the target, decelerating at amax -> plannable;
+  // at vmax and accelerating outward, or above the limit -> start_exceeds_limits.
+  {
+    ReplanInput<double> in = far_subject_input();
+    in.start.velocity = V3(paper.limits.max_speed, 0, 0);
+    in.start.acceleration = V3(-paper.limits.max_acceleration, 0, 0);
+    in.target_position = in.start.position + V3(3, 0, 0);
+    for (const Replanner<double>* r : {&planner, &exact}) {
+      const PlanStatus st = r->update(in, out);
+      std::printf("start at vmax and -amax: %s T=%.3f\n", to_string(st), out.segment.duration());
+      ACT_CHECK(has_segment(st) && dense_ok(out, in, paper));
+    }
+    in.start.acceleration = V3(0, 0.1, 0);
+    in.start.velocity = V3(1.5, 0, 0) * (1 + 1e-6);
+    ACT_CHECK(planner.update(in, out) == PlanStatus::start_exceeds_limits && out.violation == Violation::speed);
+    in.start.velocity = V3(1.5, 0, 0);
+    in.start.acceleration = V3(0.1, 0, 0);
+    ACT_CHECK(planner.update(in, out) == PlanStatus::start_exceeds_limits && out.violation == Violation::speed);
+    in.start.velocity = V3(0, 0, 0);
+    in.start.acceleration = V3(0, 2.5, 0);
+    in.start.jerk = V3(0, 1, 0);
+    ACT_CHECK(exact.update(in, out) == PlanStatus::start_exceeds_limits && out.violation == Violation::acceleration);
+    in.start.acceleration = V3(0, 0, 0);
+    in.start.jerk = V3(0, 0, 0);
+    in.start.yaw_rate = -2;
+    ACT_CHECK(planner.update(in, out) == PlanStatus::start_exceeds_limits && out.violation == Violation::yaw_rate);
+  }
+  // Start inside the sphere; a target whose straight path crosses the sphere.
+  {
+    ReplanInput<double> in = far_subject_input();
+    in.subject.position = in.start.position + V3(1.5, 0, 0);
+    in.target_position = in.start.position + V3(-3, 0, 0);
+    ACT_CHECK(planner.update(in, out) == PlanStatus::start_inside_sphere && out.violation == Violation::clearance);
+    in.subject.position = in.start.position + V3(3, 0.5, 0);
+    in.target_position = in.start.position + V3(6, 0, 0);
+    ACT_CHECK(planner.update(in, out) == PlanStatus::enters_safety_sphere && out.violation == Violation::clearance);
+    ACT_CHECK(out.violation_time > 0);
+  }
+  // Yaw across +-pi: 179 deg -> -179 deg is a 2 deg turn, not 358 deg.
+  {
+    ReplanInput<double> in = far_subject_input();
+    in.start.yaw = 179 * M_PI / 180;
+    in.target_yaw = -179 * M_PI / 180;
+    in.target_position = in.start.position;
+    ACT_CHECK(planner.update(in, out) == PlanStatus::ok);
+    ACT_CHECK_NEAR(out.segment.yaw(out.segment.duration()), 181 * M_PI / 180, 1e-12);
+    ACT_CHECK_NEAR(out.segment.yaw_wrapped(out.segment.duration()), -179 * M_PI / 180, 1e-12);
+  }
+  // Parameter validation names the field.
+  {
+    ReplanParameters<double> p;
+    p.limits.max_speed = 0;
+    ACT_CHECK_THROWS(Replanner<double>(p), act::InvalidParameter, "limits.max_speed");
+    p = {};
+    p.stretch_factor = 1.0;
+    ACT_CHECK_THROWS(Replanner<double>(p), act::InvalidParameter, "stretch_factor");
+    p = {};
+    p.safety_radius = std::numeric_limits<double>::quiet_NaN();
+    ACT_CHECK_THROWS(Replanner<double>(p), act::InvalidParameter, "safety_radius");
+    p = {};
+    p.end = EndCondition::brake;
+    ACT_CHECK_THROWS(Replanner<double>(p), act::InvalidParameter, "end");
+    p = {};
+    p.max_duration = p.min_duration;
+    ACT_CHECK_THROWS(Replanner<double>(p), act::InvalidParameter, "max_duration");
+  }
+  // Paper policy bookkeeping, and minimal_time vs paper on the same random cases:
+  // minimal_time succeeds whenever the paper does (its horizon covers 1.2^5 T0), with T no
+  // longer; just below the minimal T the segment is certified infeasible.
+  {
+    testing::RandomCases cases(99);
+    long paper_ok = 0, exact_ok = 0, exact_not_paper = 0;
+    for (int i = 0; i < 3000; ++i) {
+      const ReplanInput<double> in = cases.next();
+      ReplanOutput<double> po, eo;
+      const PlanStatus ps = planner.update(in, po), es = exact.update(in, eo);
+      if (has_segment(ps)) {
+        ++paper_ok;
+        ACT_CHECK_REL(po.segment.duration(), po.initial_duration * std::pow(1.2, po.retries), 1e-12);
+        ACT_CHECK(ps == (po.retries == 0 ? PlanStatus::ok : PlanStatus::ok_after_stretch));
+        ACT_CHECK(has_segment(es));
+        if (has_segment(es)) ACT_CHECK(eo.segment.duration() <= po.segment.duration() + exact_p.time_resolution);
+      }
+      if (has_segment(es)) {
+        ++exact_ok;
+        exact_not_paper += !has_segment(ps);
+        const double T = eo.segment.duration();
+        const double d = (in.target_position - in.start.position).norm();
+        const double lower = std::max({exact_p.min_duration, d / 1.5,
+                                       std::abs(act::frames::wrap_angle(in.target_yaw - in.start.yaw)) / 1.5});
+        if (T > lower + 2 * exact_p.time_resolution) {
+          const MinimalTimeSearch<double> s(MinSnapFamily<double>(in.start, in.target_position, in.target_yaw),
+                                            exact_p.limits, &in.subject, exact_p.safety_radius);
+          ACT_CHECK(!s.certified(T - 2 * exact_p.time_resolution, 20));
+        }
+      }
+    }
+    std::printf("3000 random cases: paper ok %ld, minimal_time ok %ld (%ld where the paper fails)\n", paper_ok,
+                exact_ok, exact_not_paper);
+    ACT_CHECK(exact_ok >= paper_ok);
+  }
+  return act::test::finish();
+}
