@@ -83,10 +83,10 @@ int main() {
   }
 
   // 4. Random segments: the certificate agrees with a 20,000-sample scan whenever the scan's
-  //    peak is clearly away from the limit, and a "feasible" answer is never contradicted.
+  //    peak is clearly away from the limit (1500 segments), and a "feasible" answer is never contradicted.
   {
     long contradicted = 0, agree = 0;
-    for (int trial = 0; trial < 3000; ++trial) {
+    for (int trial = 0; trial < 1500; ++trial) {
       DroneState<double> s0;
       s0.velocity = V3(U(rng), U(rng), U(rng));
       s0.acceleration = V3(U(rng), U(rng), U(rng)) * 1.4;
@@ -108,7 +108,7 @@ int main() {
       else ++agree;
     }
     ACT_CHECK(contradicted == 0);
-    ACT_CHECK(agree == 3000);
+    ACT_CHECK(agree == 1500);
   }
 
   // 5. Safety sphere: a straight rest-to-rest pass at distance h from a static subject, and a

@@ -144,6 +144,21 @@ int main() {
     ACT_CHECK_REL(seg.axis(axis_x).c[4], 35 * d * dir.x(), 1e-12);
   }
 
+  // 2b. k is configurable: k = 3 (minimum jerk) rest to rest is 10tau^3 - 15tau^4 + 6tau^5,
+  //     peak speed 15/8 d/T.
+  {
+    KKTProblem<double> pb;
+    pb.waypoints = {Eigen::Vector4d(2.0, 0, 0, 0)};
+    pb.durations = {2.0};
+    pb.k = 3;
+    const KKTSolution<double> s = solve_min_snap_kkt(pb);
+    ACT_CHECK(s.ok && s.coefficients.cols() == 6);
+    ACT_CHECK_NEAR(s.coefficients(0, 3), 10 * 2.0, 1e-9);
+    ACT_CHECK_NEAR(s.coefficients(0, 4), -15 * 2.0, 1e-9);
+    ACT_CHECK_NEAR(s.coefficients(0, 5), 6 * 2.0, 1e-9);
+    ACT_CHECK_NEAR(s.segment(0).velocity(1.0).x(), 15.0 / 8.0 * 2.0 / 2.0, 1e-9);
+  }
+
   // 3. Yaw across +-pi: from 170 deg to -170 deg turns +20 deg through pi, continuously.
   {
     DroneState<double> s0;
@@ -180,6 +195,11 @@ int main() {
       for (int d = 0; d <= 6; ++d)  // k = 4 imposed; 5 and 6 follow from optimality
         ACT_CHECK_REL(a.derivative(ax, 1.5, d), b.derivative(ax, 0, d), 1e-7);
     ACT_CHECK_REL(a.cost() + b.cost(), sol.cost, 1e-9);
+    pb.coupled = false;  // the four per-axis blocks give the same solution
+    const KKTSolution<double> split = solve_min_snap_kkt(pb);
+    ACT_CHECK((split.coefficients - sol.coefficients).cwiseAbs().maxCoeff() <=
+              1e-10 * std::max(1.0, sol.coefficients.cwiseAbs().maxCoeff()));
+    pb.coupled = true;
     pb.continuity_order = 6;
     ACT_CHECK_REL(solve_min_snap_kkt(pb).cost, sol.cost, 1e-8);
     ACT_CHECK_THROWS(solve_min_snap_kkt(KKTProblem<double>{}), act::InvalidParameter, "waypoints");

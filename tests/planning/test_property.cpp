@@ -16,7 +16,6 @@ int main(int argc, char** argv) {
   const long n = argc > 1 ? std::atol(argv[1]) : 100000;
   struct Config { const char* name; TimingPolicy timing; Fallback fallback; long cases; };
   const Config configs[] = {
-      {"paper", TimingPolicy::paper_stretch, Fallback::none, n},
       {"paper+natural+brake", TimingPolicy::paper_stretch, Fallback::natural_then_brake, n},
       {"minimal_time+brake", TimingPolicy::minimal_time, Fallback::brake, n},
   };
@@ -26,7 +25,7 @@ int main(int argc, char** argv) {
     p.fallback = c.fallback;
     const Replanner<double> planner(p);
     testing::RandomCases cases(12345);  // same cases for every policy
-    std::map<std::string, long> hist;
+    std::map<std::string, long> hist, primary;
     long bad_feasible = 0, bad_reason = 0, bad_bc = 0;
     const auto t0 = std::chrono::steady_clock::now();
     for (long i = 0; i < c.cases; ++i) {
@@ -34,6 +33,7 @@ int main(int argc, char** argv) {
       ReplanOutput<double> out;
       const PlanStatus st = planner.update(in, out);
       ++hist[to_string(st)];
+      ++primary[to_string(out.primary_status)];
       if (has_segment(st)) {
         const Violation v = testing::dense_check(out.segment, p.limits, in.subject, p.safety_radius);
         if (v != Violation::none) {
@@ -58,6 +58,8 @@ int main(int argc, char** argv) {
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::printf("%-22s %ld cases in %.2f s:", c.name, c.cases, secs);
     for (const auto& [k, v] : hist) std::printf(" %s=%ld", k.c_str(), v);
+    std::printf("\n  %-20s primary policy alone:", "");
+    for (const auto& [k, v] : primary) std::printf(" %s=%ld", k.c_str(), v);
     std::printf("\n");
     ACT_CHECK(bad_feasible == 0);
     ACT_CHECK(bad_reason == 0);

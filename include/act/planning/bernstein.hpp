@@ -97,6 +97,23 @@ constexpr Bernstein<S, M + N> bernstein_product(const Bernstein<S, M>& a, const 
   return c;
 }
 
+/// Square in Bernstein form (the product with itself, using its symmetry).
+template <typename S, int N>
+constexpr Bernstein<S, 2 * N> bernstein_square(const Bernstein<S, N>& a) noexcept {
+  const auto& cn = detail::kBinomialRow<S, N>;
+  const auto& c2n = detail::kBinomialRow<S, 2 * N>;
+  Bernstein<S, N> w{};
+  for (int i = 0; i <= N; ++i) w[i] = cn[i] * a[i];
+  Bernstein<S, 2 * N> c{};
+  for (int i = 0; i <= N; ++i) {
+    c[2 * i] += w[i] * w[i];
+    const S wi2 = S(2) * w[i];
+    for (int j = i + 1; j <= N; ++j) c[i + j] += wi2 * w[j];
+  }
+  for (int k = 0; k <= 2 * N; ++k) c[k] /= c2n[k];
+  return c;
+}
+
 /// Value at x in [0, 1] (de Casteljau; stable).
 template <typename S, int N>
 constexpr S bernstein_value(Bernstein<S, N> b, S x) noexcept {
@@ -131,6 +148,13 @@ template <typename S, int N>
 SignCertificate certify_nonnegative(const Bernstein<S, N>& b, S tol, S& witness, int max_depth = 20) noexcept {
   constexpr int kMaxDepth = 30;
   max_depth = std::clamp(max_depth, 0, kMaxDepth);
+  {  // fast path: decided by the coefficients on [0, 1] themselves
+    if (b[0] < -tol) { witness = S(0); return SignCertificate::negative; }
+    if (b[N] < -tol) { witness = S(1); return SignCertificate::negative; }
+    bool all = true;
+    for (int i = 1; i < N; ++i) all = all && b[i] >= -tol;
+    if (all) return SignCertificate::nonnegative;
+  }
   struct Piece {
     Bernstein<S, N> b;
     S lo, width;

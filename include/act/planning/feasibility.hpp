@@ -63,12 +63,12 @@ std::array<Bernstein<S, 7>, 4> axis_bernstein(const MinSnapSegment<S>& seg) noex
 template <typename S, int N>
 CheckResult<S> certify_norm_bound(const std::array<Bernstein<S, N>, 3>& p, S limit2, Violation kind, S T,
                                   int depth) noexcept {
-  Bernstein<S, 2 * N> g{};
+  Bernstein<S, 2 * N> g;
+  g.fill(limit2);
   for (int a = 0; a < 3; ++a) {
-    const Bernstein<S, 2 * N> sq = bernstein_product<S, N, N>(p[a], p[a]);
+    const Bernstein<S, 2 * N> sq = bernstein_square<S, N>(p[a]);
     for (int i = 0; i <= 2 * N; ++i) g[i] -= sq[i];
   }
-  for (int i = 0; i <= 2 * N; ++i) g[i] += limit2;
   CheckResult<S> r;
   S tau = S(0);
   const SignCertificate c = certify_nonnegative<S, 2 * N>(g, kRelativeTolerance<S> * limit2, tau, depth);
@@ -82,11 +82,43 @@ CheckResult<S> certify_norm_bound(const std::array<Bernstein<S, N>, 3>& p, S lim
 
 }  // namespace detail
 
+/// Cheap exact witnesses first: |v|^2 and |a|^2 at a few instants (monomial Horner). A
+/// sample above the limit is a proof of violation (the value is exact up to rounding); the
+/// segments the paper policy stretches are mostly rejected here, before any Bernstein work.
+template <typename S>
+CheckResult<S> sampled_violation(const MinSnapSegment<S>& seg, const DynamicLimits<S>& lim) noexcept {
+  constexpr int kSamples = 6;
+  const S T = seg.duration();
+  const S v2 = lim.max_speed * lim.max_speed * T * T * (S(1) + kRelativeTolerance<S>);
+  const S a2 = lim.max_acceleration * lim.max_acceleration * T * T * T * T * (S(1) + kRelativeTolerance<S>);
+  for (int k = 0; k < kSamples; ++k) {
+    const S tau = (S(k) + S(0.5)) / S(kSamples);
+    S sv = S(0), sa = S(0);
+    for (int a = 0; a < 3; ++a) {
+      const auto& c = seg.axis(a).c;
+      S d1 = S(7) * c[7], d2 = S(42) * c[7];
+      for (int j = 6; j >= 1; --j) d1 = d1 * tau + S(j) * c[j];
+      for (int j = 6; j >= 2; --j) d2 = d2 * tau + S(j * (j - 1)) * c[j];
+      sv += d1 * d1;
+      sa += d2 * d2;
+    }
+    CheckResult<S> r;
+    r.time = tau * T;
+    if (sv > v2) { r.violation = Violation::speed; return r; }
+    if (sa > a2) { r.violation = Violation::acceleration; return r; }
+  }
+  return {};
+}
+
 /// Certified speed, acceleration and yaw-rate check of a segment. Limits may be +inf
 /// (that bound is then skipped). depth: subdivision depth of the certificate.
 template <typename S>
 CheckResult<S> check_dynamics(const MinSnapSegment<S>& seg, const DynamicLimits<S>& lim, int depth = 20) noexcept {
   const S T = seg.duration();
+  if (std::isfinite(lim.max_speed) && std::isfinite(lim.max_acceleration)) {
+    const CheckResult<S> r = sampled_violation(seg, lim);
+    if (!r.ok()) return r;
+  }
   const auto b = detail::axis_bernstein(seg);
   std::array<Bernstein<S, 6>, 3> v;
   for (int a = 0; a < 3; ++a) v[a] = bernstein_derivative<S, 7>(b[a]);

@@ -40,6 +40,10 @@ struct KKTProblem {
   int k = 4;                  ///< derivative whose squared integral is minimised (Eq. 8)
   int degree = -1;            ///< polynomial degree; -1 -> 2k - 1
   int continuity_order = -1;  ///< -1 -> k
+  /// true: the paper's one coupled system over all four axes. Q and A are block diagonal
+  /// per axis (Eq. 8 is a sum over axes, each constraint involves one axis), so false
+  /// solves the four blocks separately: the same solution, about 16x less work.
+  bool coupled = true;
 };
 
 /// Coefficients in normalised time: row 4 i + a holds segment i, axis a (ascending powers).
@@ -104,6 +108,7 @@ KKTSolution<S> solve_min_snap_kkt(const KKTProblem<S>& pb) {
   // A p = d, row by row.
   std::vector<Eigen::Matrix<S, 1, Eigen::Dynamic>> rows;
   std::vector<S> rhs;
+  std::vector<int> row_axis;
   auto row_at = [&](int seg, int a, int d, S tau, S scale) {  // scale * f^(d)_tau(tau)
     Eigen::Matrix<S, 1, Eigen::Dynamic> r = Eigen::Matrix<S, 1, Eigen::Dynamic>::Zero(nvar);
     const int o = (4 * seg + a) * nc;
@@ -118,46 +123,65 @@ KKTSolution<S> solve_min_snap_kkt(const KKTProblem<S>& pb) {
   for (int a = 0; a < 4; ++a)
     for (int d = 0; d <= fixed; ++d) {  // start state (normalised: f^(d)_tau(0) = x^(d) T^d)
       rows.push_back(row_at(0, a, d, S(0), S(1)));
+      row_axis.push_back(a);
       rhs.push_back(start_vals[a][d] * std::pow(pb.durations[0], S(d)));
     }
   for (int i = 0; i + 1 < n; ++i)
     for (int a = 0; a < 4; ++a) {
       rows.push_back(row_at(i, a, 0, S(1), S(1)));  // Eq. 9 at the end of segment i
+      row_axis.push_back(a);
       rhs.push_back(pb.waypoints[i][a]);
       rows.push_back(row_at(i + 1, a, 0, S(0), S(1)));  // and at the start of segment i+1
+      row_axis.push_back(a);
       rhs.push_back(pb.waypoints[i][a]);
       for (int d = 1; d <= cont; ++d) {  // Eq. 10 in physical time
         rows.push_back(row_at(i, a, d, S(1), S(1) / std::pow(pb.durations[i], S(d))) -
                        row_at(i + 1, a, d, S(0), S(1) / std::pow(pb.durations[i + 1], S(d))));
+        row_axis.push_back(a);
         rhs.push_back(S(0));
       }
     }
   for (int a = 0; a < 4; ++a) {
     if (pb.end != EndCondition::brake) {
       rows.push_back(row_at(n - 1, a, 0, S(1), S(1)));
+      row_axis.push_back(a);
       rhs.push_back(pb.waypoints[n - 1][a]);
     }
     if (pb.end != EndCondition::natural)
       for (int d = 1; d <= fixed; ++d) {
         rows.push_back(row_at(n - 1, a, d, S(1), S(1)));
+        row_axis.push_back(a);
         rhs.push_back(S(0));
       }
   }
   const int m = static_cast<int>(rows.size());
-  Mat KKT = Mat::Zero(nvar + m, nvar + m);
-  Vec b = Vec::Zero(nvar + m);
-  KKT.topLeftCorner(nvar, nvar) = S(2) * Q;
-  for (int r = 0; r < m; ++r) {
-    KKT.block(nvar + r, 0, 1, nvar) = rows[r];
-    KKT.block(0, nvar + r, nvar, 1) = rows[r].transpose();
-    b(nvar + r) = rhs[r];
-  }
-  Eigen::FullPivLU<Mat> lu(KKT);
   KKTSolution<S> sol;
   sol.durations = pb.durations;
   sol.coefficients = Mat::Zero(4 * n, nc);
-  if (!lu.isInvertible()) return sol;
-  const Vec x = lu.solve(b);
+  Vec x = Vec::Zero(nvar);
+  for (int blk = 0; blk < (pb.coupled ? 1 : 4); ++blk) {
+    // Variables and constraints of this block (all of them when coupled).
+    std::vector<int> vars, cons;
+    for (int i = 0; i < n; ++i)
+      for (int a = 0; a < 4; ++a)
+        if (pb.coupled || a == blk)
+          for (int j = 0; j < nc; ++j) vars.push_back((4 * i + a) * nc + j);
+    for (int r = 0; r < m; ++r)
+      if (pb.coupled || row_axis[r] == blk) cons.push_back(r);
+    const int nv = static_cast<int>(vars.size()), ncons = static_cast<int>(cons.size());
+    Mat KKT = Mat::Zero(nv + ncons, nv + ncons);
+    Vec b = Vec::Zero(nv + ncons);
+    for (int r = 0; r < nv; ++r)
+      for (int c = 0; c < nv; ++c) KKT(r, c) = S(2) * Q(vars[r], vars[c]);
+    for (int r = 0; r < ncons; ++r) {
+      for (int c = 0; c < nv; ++c) KKT(nv + r, c) = KKT(c, nv + r) = rows[cons[r]](vars[c]);
+      b(nv + r) = rhs[cons[r]];
+    }
+    Eigen::FullPivLU<Mat> lu(KKT);
+    if (!lu.isInvertible()) return sol;
+    const Vec xb = lu.solve(b);
+    for (int r = 0; r < nv; ++r) x(vars[r]) = xb(r);
+  }
   for (int r = 0; r < 4 * n; ++r) sol.coefficients.row(r) = x.segment(r * nc, nc).transpose();
   S J = S(0);
   for (int i = 0; i < n; ++i)

@@ -86,6 +86,14 @@ BoxClass classify_box(const Bivariate<S, N, M>& B, S tol, int depth, int budget)
     Bivariate<S, N, M> b;
     int depth;
   };
+  {  // fast path on the whole box
+    S r0 = B[0][0], rN = B[N][0], mn = B[0][0];
+    for (int m = 0; m <= M; ++m) { r0 = std::max(r0, B[0][m]); rN = std::max(rN, B[N][m]); }
+    if (r0 < -tol || rN < -tol) return BoxClass::infeasible;
+    for (int i = 0; i <= N; ++i)
+      for (int m = 0; m <= M; ++m) mn = std::min(mn, B[i][m]);
+    if (mn >= -tol) return BoxClass::feasible;
+  }
   std::array<Strip, kMaxDepth + 2> stack;
   int top = 0;
   stack[top++] = Strip{B, 0};
@@ -134,7 +142,7 @@ struct MinimalTimeOptions {
   S max_duration = S(30);      ///< s, horizon: report "none" beyond it
   S resolution = S(1e-3);      ///< s, leaf width
   int tau_depth = 12;          ///< tau subdivision inside a box test
-  int tau_budget = 32;         ///< tau strips per box test and constraint
+  int tau_budget = 2;          ///< tau strips per box test (x 8 + 8 at leaves)
   int certify_depth = 20;      ///< depth of the final univariate certificates
   int max_intervals = 4096;    ///< work cap (a found answer is still certified)
 };
@@ -158,15 +166,32 @@ class MinimalTimeSearch {
     std::array<Interval, kStack> stack;
     int top = 0;
     stack[top++] = Interval{o.min_duration, o.max_duration};
+    S cached_T = -S(1);  // the left end repeats while descending a left spine
+    CheckResult<S> cached{};
     while (top > 0 && res.intervals < o.max_intervals) {
       const Interval iv = stack[--top];
       ++res.intervals;
-      const detail::BoxClass c = classify(iv.a, iv.b, o.tau_depth, o.tau_budget);
-      if (c == detail::BoxClass::infeasible) continue;
-      if (c == detail::BoxClass::feasible && certified(iv.a, o.certify_depth)) return found(res, iv.a);
-      if (iv.b - iv.a <= o.resolution || top + 2 > kStack) {
-        if (certified(iv.a, o.certify_depth)) return found(res, iv.a);
-        if (certified(iv.b, o.certify_depth)) return found(res, iv.b);
+      // Everything left of iv.a is already proven infeasible (leftmost first), so a
+      // feasible iv.a is the answer.
+      if (iv.a != cached_T) {
+        cached = check(iv.a, o.certify_depth);
+        cached_T = iv.a;
+      }
+      const CheckResult<S> at_a = cached;
+      if (at_a.ok()) return found(res, iv.a);
+      // Cheap proof for the whole interval: the constraint broken at iv.a, at the same
+      // tau, stays broken for every T in [a, b] (a row of the bivariate polynomial).
+      if (!at_a.undecided && row_infeasible_at(at_a, iv.a, iv.a, iv.b)) continue;
+      // Box test of that constraint (tensor Bernstein, tau strips) where the row could not.
+      if (box_infeasible(at_a.violation, iv.a, iv.b, o.tau_depth, o.tau_budget)) continue;
+      if (iv.b - iv.a <= o.resolution || top + 2 > kStack) {  // leaf: try harder, then give up
+        const CheckResult<S> at_b = check(iv.b, o.certify_depth);
+        if (at_b.ok()) return found(res, iv.b);
+        if (!at_b.undecided && row_infeasible_at(at_b, iv.b, iv.a, iv.b)) continue;
+        if (box_infeasible(at_a.violation, iv.a, iv.b, o.tau_depth, 8 * o.tau_budget + 8)) continue;
+        if (at_b.violation != at_a.violation &&
+            box_infeasible(at_b.violation, iv.a, iv.b, o.tau_depth, 8 * o.tau_budget + 8))
+          continue;
         ++res.unresolved;
         continue;
       }
@@ -177,12 +202,16 @@ class MinimalTimeSearch {
     return res;
   }
 
-  /// Univariate certified check of the segment at T (dynamics and, if set, clearance).
-  bool certified(S T, int depth) const noexcept {
+  /// Univariate certified check at T (dynamics and, if set, clearance).
+  CheckResult<S> check(S T, int depth) const noexcept {
     const MinSnapSegment<S> seg = fam_.at(T);
-    if (!check_dynamics(seg, lim_, depth).ok()) return false;
-    return !has_subject_ || check_clearance(seg, subject_, radius_, depth).ok();
+    const CheckResult<S> r = check_dynamics(seg, lim_, depth);
+    if (!r.ok() || !has_subject_) return r;
+    return check_clearance(seg, subject_, radius_, depth);
   }
+
+  /// Univariate certified check of the segment at T (dynamics and, if set, clearance).
+  bool certified(S T, int depth) const noexcept { return check(T, depth).ok(); }
 
  private:
   static MinimalTimeResult<S> found(MinimalTimeResult<S> r, S T) noexcept {
@@ -223,42 +252,89 @@ class MinimalTimeSearch {
       for (int i = 0; i <= 6; ++i) yaw_[i][m] = S(i + 1) * Ky(i + 1, m);
   }
 
-  detail::BoxClass classify(S a, S b, int depth, int budget) const noexcept {
+  /// G(tau_w, T) < -tol for all T in [a, b], for the constraint `w` found broken at T = Tw
+  /// (tau_w = w.time / Tw).
+  bool row_infeasible_at(const CheckResult<S>& w, S Tw, S a, S b) const noexcept {
+    const S tau = std::clamp(w.time / Tw, S(0), S(1));
+    const S tol = kRelativeTolerance<S>;
+    switch (w.violation) {
+      case Violation::speed: {
+        const S l = lim_.max_speed * b;
+        return row_negative<12, 6>(speed_, tau, a, b, tol * l * l);
+      }
+      case Violation::acceleration: {
+        const S l = lim_.max_acceleration * b * b;
+        return row_negative<10, 6>(accel_, tau, a, b, tol * l * l);
+      }
+      case Violation::yaw_rate:
+        for (int sign = -1; sign <= 1; sign += 2) {
+          detail::Bivariate<S, 6, 3> g{};
+          for (int i = 0; i <= 6; ++i)
+            for (int m = 0; m <= 3; ++m) g[i][m] = S(sign) * yaw_[i][m];
+          g[0][1] += lim_.max_yaw_rate;
+          if (row_negative<6, 3>(g, tau, a, b, tol * lim_.max_yaw_rate * b)) return true;
+        }
+        return false;
+      case Violation::clearance: return has_subject_ && row_negative<14, 6>(clear_, tau, a, b, tol * radius_ * radius_);
+      case Violation::none: return false;
+    }
+    return false;
+  }
+
+  template <int N, int M>
+  static bool row_negative(const detail::Bivariate<S, N, M>& g, S tau, S a, S b, S tol) noexcept {
+    std::array<S, M + 1> q{};  // G(tau, T) = sum_m q_m T^m
+    for (int m = 0; m <= M; ++m) {
+      S v = g[N][m];
+      for (int i = N - 1; i >= 0; --i) v = v * tau + g[i][m];
+      q[m] = v;
+    }
+    Polynomial<S, M> u{};  // q(a + (b - a) u)
+    const S h = b - a;
+    for (int m = M; m >= 0; --m) {
+      for (int j = M; j >= 1; --j) u.c[j] = u.c[j] * a + u.c[j - 1] * h;
+      u.c[0] = u.c[0] * a + q[m];
+    }
+    const Bernstein<S, M> bu = to_bernstein<S, M>(u);
+    for (int m = 0; m <= M; ++m)
+      if (!(bu[m] < -tol)) return false;
+    return true;
+  }
+
+  /// Proves constraint `v` violated for every T in [a, b] (at some tau), or answers false.
+  bool box_infeasible(Violation v, S a, S b, int depth, int budget) const noexcept {
     using detail::BoxClass;
     const S h = b - a;
-    bool mixed = false;
-    auto fold = [&](BoxClass c) {
-      if (c == BoxClass::mixed) mixed = true;
-      return c == BoxClass::infeasible;
-    };
     const S tol = kRelativeTolerance<S>;
-    if (std::isfinite(lim_.max_speed)) {
-      const S l = lim_.max_speed * b;
-      if (fold(detail::classify_box<S, 12, 6>(detail::to_box_bernstein<S, 12, 6>(speed_, a, h), tol * l * l, depth, budget)))
-        return BoxClass::infeasible;
-    }
-    if (std::isfinite(lim_.max_acceleration)) {
-      const S l = lim_.max_acceleration * b * b;
-      if (fold(detail::classify_box<S, 10, 6>(detail::to_box_bernstein<S, 10, 6>(accel_, a, h), tol * l * l, depth, budget)))
-        return BoxClass::infeasible;
-    }
-    if (std::isfinite(lim_.max_yaw_rate)) {
-      for (int sign = -1; sign <= 1; sign += 2) {
-        detail::Bivariate<S, 6, 3> g{};
-        for (int i = 0; i <= 6; ++i)
-          for (int m = 0; m <= 3; ++m) g[i][m] = S(sign) * yaw_[i][m];
-        g[0][1] += lim_.max_yaw_rate;
-        if (fold(detail::classify_box<S, 6, 3>(detail::to_box_bernstein<S, 6, 3>(g, a, h), tol * lim_.max_yaw_rate * b,
-                                               depth, budget)))
-          return BoxClass::infeasible;
+    switch (v) {
+      case Violation::speed: {
+        const S l = lim_.max_speed * b;
+        return detail::classify_box<S, 12, 6>(detail::to_box_bernstein<S, 12, 6>(speed_, a, h), tol * l * l, depth,
+                                              budget) == BoxClass::infeasible;
       }
+      case Violation::acceleration: {
+        const S l = lim_.max_acceleration * b * b;
+        return detail::classify_box<S, 10, 6>(detail::to_box_bernstein<S, 10, 6>(accel_, a, h), tol * l * l, depth,
+                                              budget) == BoxClass::infeasible;
+      }
+      case Violation::yaw_rate:
+        for (int sign = -1; sign <= 1; sign += 2) {
+          detail::Bivariate<S, 6, 3> g{};
+          for (int i = 0; i <= 6; ++i)
+            for (int m = 0; m <= 3; ++m) g[i][m] = S(sign) * yaw_[i][m];
+          g[0][1] += lim_.max_yaw_rate;
+          if (detail::classify_box<S, 6, 3>(detail::to_box_bernstein<S, 6, 3>(g, a, h), tol * lim_.max_yaw_rate * b,
+                                            depth, budget) == BoxClass::infeasible)
+            return true;
+        }
+        return false;
+      case Violation::clearance:
+        return has_subject_ && detail::classify_box<S, 14, 6>(detail::to_box_bernstein<S, 14, 6>(clear_, a, h),
+                                                              tol * radius_ * radius_, depth,
+                                                              budget) == BoxClass::infeasible;
+      case Violation::none: return false;
     }
-    if (has_subject_) {
-      if (fold(detail::classify_box<S, 14, 6>(detail::to_box_bernstein<S, 14, 6>(clear_, a, h),
-                                              tol * radius_ * radius_, depth, budget)))
-        return BoxClass::infeasible;
-    }
-    return mixed ? BoxClass::mixed : BoxClass::feasible;
+    return false;
   }
 
   MinSnapFamily<S> fam_;

@@ -38,7 +38,7 @@ CheckResult<S> check_clearance(const MinSnapSegment<S>& seg, const SubjectPredic
   }
   Bernstein<S, 14> g{};
   for (int a = 0; a < 3; ++a) {
-    const Bernstein<S, 14> sq = bernstein_product<S, 7, 7>(d[a], d[a]);
+    const Bernstein<S, 14> sq = bernstein_square<S, 7>(d[a]);
     for (int i = 0; i <= 14; ++i) g[i] += sq[i];
   }
   const S r2 = radius * radius;

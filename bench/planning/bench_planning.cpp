@@ -1,0 +1,138 @@
+// Planning benchmarks: the closed-form segment, the paper's KKT form, and one full re-plan
+// with certified feasibility and safety checks (paper policy, with fallbacks, minimal-time
+// mode), all on the same seeded random cases as the property test. Each benchmark also
+// times every call individually (steady_clock, ~20 ns overhead, included) and reports the
+// median and p99 per call; the summary printed at the end gives ratios against the KKT
+// solve measured in the same run.
+//   build/bench/planning/bench_planning [--benchmark_repetitions=3]
+#include <benchmark/benchmark.h>
+
+#include <act/planning.hpp>
+
+#include "random_cases.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <string>
+#include <vector>
+
+using namespace act::planning;
+
+namespace {
+
+const std::vector<ReplanInput<double>>& cases() {
+  static const std::vector<ReplanInput<double>> c = [] {
+    testing::RandomCases gen(12345);
+    std::vector<ReplanInput<double>> v;
+    for (int i = 0; i < 4096; ++i) v.push_back(gen.next());
+    return v;
+  }();
+  return c;
+}
+
+struct Stats { double median_ns = 0, p99_ns = 0; };
+std::map<std::string, Stats>& summary() {
+  static std::map<std::string, Stats> s;
+  return s;
+}
+
+// Runs f(case) per iteration, records per-call latency, publishes median / p99 counters.
+template <typename F>
+void timed(benchmark::State& state, const char* name, F&& f) {
+  const auto& c = cases();
+  std::vector<double> lat;
+  lat.reserve(1 << 20);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const auto& in = c[i++ % c.size()];
+    const auto t0 = std::chrono::steady_clock::now();
+    f(in);
+    const auto t1 = std::chrono::steady_clock::now();
+    if (lat.size() < lat.capacity()) lat.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count());
+  }
+  std::sort(lat.begin(), lat.end());
+  Stats s;
+  if (!lat.empty()) {
+    s.median_ns = lat[lat.size() / 2];
+    s.p99_ns = lat[std::min(lat.size() - 1, lat.size() * 99 / 100)];
+  }
+  state.counters["median_ns"] = s.median_ns;
+  state.counters["p99_ns"] = s.p99_ns;
+  Stats& keep = summary()[name];
+  if (keep.median_ns == 0 || s.median_ns < keep.median_ns) keep = s;  // best repetition
+}
+
+void BM_ClosedForm(benchmark::State& state) {
+  timed(state, "closed-form segment", [](const ReplanInput<double>& in) {
+    const MinSnapSegment<double> seg = solve_min_snap(in.start, in.target_position, in.target_yaw, 3.0);
+    benchmark::DoNotOptimize(seg);
+  });
+}
+BENCHMARK(BM_ClosedForm);
+
+void BM_KKT(benchmark::State& state) {
+  KKTProblem<double> pb;
+  pb.waypoints.resize(1);
+  pb.durations = {3.0};
+  timed(state, "KKT segment (paper form)", [&](const ReplanInput<double>& in) {
+    pb.start = in.start;
+    pb.waypoints[0] << in.target_position, in.start.yaw + act::frames::wrap_angle(in.target_yaw - in.start.yaw);
+    const KKTSolution<double> s = solve_min_snap_kkt(pb);
+    benchmark::DoNotOptimize(s.coefficients.data());
+  });
+}
+BENCHMARK(BM_KKT);
+
+void BM_CheckDynamics(benchmark::State& state) {
+  timed(state, "certified dynamics check", [](const ReplanInput<double>& in) {
+    const MinSnapSegment<double> seg = solve_min_snap(in.start, in.target_position, in.target_yaw, 3.0);
+    benchmark::DoNotOptimize(check_dynamics(seg, DynamicLimits<double>{}));
+  });
+}
+BENCHMARK(BM_CheckDynamics);
+
+void replan(benchmark::State& state, const char* name, TimingPolicy timing, Fallback fallback) {
+  ReplanParameters<double> p;
+  p.timing = timing;
+  p.fallback = fallback;
+  const Replanner<double> planner(p);
+  ReplanOutput<double> out;
+  long ok = 0, n = 0;
+  timed(state, name, [&](const ReplanInput<double>& in) {
+    ok += has_segment(planner.update(in, out));
+    ++n;
+  });
+  state.counters["success"] = n ? double(ok) / double(n) : 0.0;
+}
+void BM_ReplanPaper(benchmark::State& s) { replan(s, "re-plan: paper policy", TimingPolicy::paper_stretch, Fallback::none); }
+void BM_ReplanPaperFallbacks(benchmark::State& s) {
+  replan(s, "re-plan: paper + natural/brake fallbacks", TimingPolicy::paper_stretch, Fallback::natural_then_brake);
+}
+void BM_ReplanMinimalTime(benchmark::State& s) {
+  replan(s, "re-plan: minimal-time mode", TimingPolicy::minimal_time, Fallback::none);
+}
+void BM_ReplanMinimalTimeBrake(benchmark::State& s) {
+  replan(s, "re-plan: minimal-time + brake fallback", TimingPolicy::minimal_time, Fallback::brake);
+}
+BENCHMARK(BM_ReplanPaper);
+BENCHMARK(BM_ReplanPaperFallbacks);
+BENCHMARK(BM_ReplanMinimalTime);
+BENCHMARK(BM_ReplanMinimalTimeBrake);
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  const auto& s = summary();
+  const auto kkt = s.find("KKT segment (paper form)");
+  std::printf("\n%-42s %12s %12s %14s\n", "per call (best repetition)", "median [us]", "p99 [us]", "median vs KKT");
+  for (const auto& [name, st] : s)
+    std::printf("%-42s %12.3f %12.3f %13.3fx\n", name.c_str(), st.median_ns * 1e-3, st.p99_ns * 1e-3,
+                kkt != s.end() && kkt->second.median_ns > 0 ? st.median_ns / kkt->second.median_ns : 0.0);
+  return 0;
+}

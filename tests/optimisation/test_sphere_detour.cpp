@@ -1,0 +1,71 @@
+// NLopt detour around the safety sphere: where the paper skips the waypoint (the straight
+// segment enters the sphere), a certified two-segment detour reaches it; the independent
+// dense sampler confirms limits and clearance against the predicted subject.
+#include <act/optimisation/sphere_detour.hpp>
+
+#include "check.hpp"
+#include "random_cases.hpp"
+
+using namespace act::planning;
+using V3 = Vec3<double>;
+
+namespace {
+Violation dense_two(const act::optimisation::DetourResult& r, const ReplanInput<double>& in,
+                    const ReplanParameters<double>& p) {
+  const Violation a = testing::dense_check(r.first, p.limits, in.subject, p.safety_radius, 2000);
+  if (a != Violation::none) return a;
+  SubjectPrediction<double> later = in.subject;
+  const double T1 = r.first.duration();
+  later.position = in.subject.at(T1);
+  later.velocity = in.subject.velocity + in.subject.acceleration * T1;
+  return testing::dense_check(r.second, p.limits, later, p.safety_radius, 2000);
+}
+}  // namespace
+
+int main() {
+  const ReplanParameters<double> p;
+  const Replanner<double> planner(p);
+  // 1. Straight through a static subject: the paper skips, the detour goes around.
+  {
+    ReplanInput<double> in;
+    in.start.position = V3(-5, 0, 2);
+    in.target_position = V3(5, 0, 2);
+    in.subject.position = V3(0, 0.3, 2);
+    ReplanOutput<double> out;
+    ACT_CHECK(planner.update(in, out) == PlanStatus::enters_safety_sphere);
+    const auto r = act::optimisation::plan_sphere_detour(in, p);
+    std::printf("static subject: ok=%d T1=%.2f T2=%.2f waypoint=(%.2f %.2f %.2f) evals=%d\n", r.ok,
+                r.first.duration(), r.second.duration(), r.waypoint.x(), r.waypoint.y(), r.waypoint.z(), r.evaluations);
+    ACT_CHECK(r.ok);
+    ACT_CHECK(dense_two(r, in, p) == Violation::none);
+    ACT_CHECK((r.second.position(r.second.duration()) - in.target_position).norm() < 1e-9);
+    ACT_CHECK((r.first.velocity(0) - in.start.velocity).norm() < 1e-9);
+  }
+  // 2. Random cases the paper policy rejects with enters_safety_sphere: how many detours
+  //    are found, and every one found passes the dense sampler.
+  {
+    testing::RandomCases cases(4242);
+    int tried = 0, found = 0, bad = 0;
+    for (int i = 0; i < 20000 && tried < 40; ++i) {
+      const ReplanInput<double> in = cases.next();
+      ReplanOutput<double> out;
+      if (planner.update(in, out) != PlanStatus::enters_safety_sphere) continue;
+      ++tried;
+      const auto r = act::optimisation::plan_sphere_detour(in, p);
+      if (!r.ok) continue;
+      ++found;
+      bad += dense_two(r, in, p) != Violation::none;
+    }
+    std::printf("random enters_safety_sphere cases: %d tried, %d certified detours\n", tried, found);
+    ACT_CHECK(tried == 40);
+    ACT_CHECK(bad == 0);
+    ACT_CHECK(found >= tried / 3);
+  }
+  // 3. NaN input: no detour.
+  {
+    ReplanInput<double> in;
+    in.target_position.x() = std::nan("");
+    ACT_CHECK(!act::optimisation::plan_sphere_detour(in, p).ok);
+  }
+  return act::test::finish();
+}
