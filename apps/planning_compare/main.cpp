@@ -7,6 +7,9 @@
 #include "random_cases.hpp"
 
 #include <CLI/CLI.hpp>
+#ifdef ACT_PLANNING_COMPARE_DETOUR
+#include <act/optimisation/sphere_detour.hpp>
+#endif
 
 #include <algorithm>
 #include <cstdio>
@@ -38,8 +41,10 @@ int main(int argc, char** argv) {
   CLI::App app{"Compare re-plan policies on the same random cases"};
   long n = 100000;
   unsigned long long seed = 12345;
+  int detours = 300;
   app.add_option("--cases", n, "number of random cases")->check(CLI::PositiveNumber);
   app.add_option("--seed", seed, "random seed");
+  app.add_option("--detours", detours, "enters_safety_sphere cases given to the NLopt detour (0: none)");
   CLI11_PARSE(app, argc, argv);
 
   const std::vector<Config> configs = {
@@ -123,7 +128,37 @@ int main(int argc, char** argv) {
       ++paper_fail_dyn;
       missed += reaches_target(outs[min_rest][i].status);
     }
+  long unresolved = 0;
+  for (const auto& o : outs[min_rest]) unresolved += o.unresolved;
+  std::printf("\nMinimal-T mode (rest end): %ld undecided leaves of %g s in all %ld searches.", unresolved,
+              ReplanParameters<double>{}.time_resolution, n);
+  long paper_only = 0;
+  for (long i = 0; i < n; ++i) paper_only += reaches_target(outs[0][i].status) && !reaches_target(outs[min_rest][i].status);
   std::printf("\nPaper gives up after 5 stretches in %ld cases; the minimal-T mode finds a feasible, safe T in %ld "
-              "of them.\n", paper_fail_dyn, missed);
+              "of them. Cases the paper solves and the minimal-T mode does not: %ld.\n", paper_fail_dyn, missed,
+              paper_only);
+#ifdef ACT_PLANNING_COMPARE_DETOUR
+  // The NLopt detour on the first cases the paper policy skips because of the sphere.
+  {
+    const ReplanParameters<double> p;
+    int tried = 0, ok = 0;
+    double ratio = 0, secs = 0;
+    long ratio_n = 0;
+    for (long i = 0; i < n && tried < detours; ++i) {
+      if (outs[0][i].status != PlanStatus::enters_safety_sphere) continue;
+      ++tried;
+      const double t0 = cpu_seconds();
+      const act::optimisation::DetourResult r = act::optimisation::plan_sphere_detour(cases[i], p);
+      secs += cpu_seconds() - t0;
+      if (!r.ok) continue;
+      ++ok;
+      ratio += r.total_duration() / outs[0][i].initial_duration;
+      ++ratio_n;
+    }
+    std::printf("\nNLopt detour (paper + detour) on the first %d enters_safety_sphere cases: %d certified (%.1f%%), "
+                "mean (T1+T2)/T0 %.3f, mean CPU %.1f ms per detour.\n", tried, ok, tried ? 100.0 * ok / tried : 0.0,
+                ratio_n ? ratio / ratio_n : 0.0, tried ? 1e3 * secs / tried : 0.0);
+  }
+#endif
   return 0;
 }

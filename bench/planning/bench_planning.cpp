@@ -1,10 +1,13 @@
 // Planning benchmarks: the closed-form segment, the paper's KKT form, and one full re-plan
 // with certified feasibility and safety checks (paper policy, with fallbacks, minimal-time
 // mode), all on the same seeded random cases as the property test. Each benchmark also
-// times every call individually (steady_clock, ~20 ns overhead, included) and reports the
-// median and p99 per call; the summary printed at the end gives ratios against the KKT
-// solve measured in the same run.
-//   build/bench/planning/bench_planning [--benchmark_repetitions=3]
+// times every call individually and reports the median and p99 per call; the summary
+// printed at the end gives ratios against the KKT solve measured in the same run, and the
+// clock's own cost (an empty call, "timer overhead", included in every latency).
+// Per-call clock: steady_clock (wall; a preempted call shows up in p99 on a loaded machine),
+// or with ACT_BENCH_CLOCK=cpu the thread's CPU time (excludes preemption, costs more per read).
+//   build/bench/planning/bench_planning --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
+//   ACT_BENCH_CLOCK=cpu build/bench/planning/bench_planning ...
 #include <benchmark/benchmark.h>
 
 #include <act/planning.hpp>
@@ -14,6 +17,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <ctime>
 #include <map>
 #include <string>
 #include <vector>
@@ -38,6 +44,23 @@ std::map<std::string, Stats>& summary() {
   return s;
 }
 
+bool cpu_clock() {
+  static const bool cpu = [] {
+    const char* e = std::getenv("ACT_BENCH_CLOCK");
+    return e != nullptr && std::strcmp(e, "cpu") == 0;
+  }();
+  return cpu;
+}
+inline double now_ns() {
+  if (cpu_clock()) {
+    timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return 1e9 * double(ts.tv_sec) + double(ts.tv_nsec);
+  }
+  return double(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                    std::chrono::steady_clock::now().time_since_epoch()).count());
+}
+
 // Runs f(case) per iteration, records per-call latency, publishes median / p99 counters.
 template <typename F>
 void timed(benchmark::State& state, const char* name, F&& f) {
@@ -47,10 +70,10 @@ void timed(benchmark::State& state, const char* name, F&& f) {
   std::size_t i = 0;
   for (auto _ : state) {
     const auto& in = c[i++ % c.size()];
-    const auto t0 = std::chrono::steady_clock::now();
+    const double t0 = now_ns();
     f(in);
-    const auto t1 = std::chrono::steady_clock::now();
-    if (lat.size() < lat.capacity()) lat.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count());
+    const double t1 = now_ns();
+    if (lat.size() < lat.capacity()) lat.push_back(t1 - t0);
   }
   std::sort(lat.begin(), lat.end());
   Stats s;
@@ -63,6 +86,11 @@ void timed(benchmark::State& state, const char* name, F&& f) {
   Stats& keep = summary()[name];
   if (keep.median_ns == 0 || s.median_ns < keep.median_ns) keep = s;  // best repetition
 }
+
+void BM_TimerOverhead(benchmark::State& state) {
+  timed(state, "timer overhead (empty call)", [](const ReplanInput<double>& in) { benchmark::DoNotOptimize(&in); });
+}
+BENCHMARK(BM_TimerOverhead);
 
 void BM_ClosedForm(benchmark::State& state) {
   timed(state, "closed-form segment", [](const ReplanInput<double>& in) {
@@ -130,7 +158,8 @@ int main(int argc, char** argv) {
   benchmark::Shutdown();
   const auto& s = summary();
   const auto kkt = s.find("KKT segment (paper form)");
-  std::printf("\n%-42s %12s %12s %14s\n", "per call (best repetition)", "median [us]", "p99 [us]", "median vs KKT");
+  std::printf("\nclock: %s\n%-42s %12s %12s %14s\n", cpu_clock() ? "thread CPU time" : "steady_clock (wall)",
+              "per call (best repetition)", "median [us]", "p99 [us]", "median vs KKT");
   for (const auto& [name, st] : s)
     std::printf("%-42s %12.3f %12.3f %13.3fx\n", name.c_str(), st.median_ns * 1e-3, st.p99_ns * 1e-3,
                 kkt != s.end() && kkt->second.median_ns > 0 ? st.median_ns / kkt->second.median_ns : 0.0);

@@ -7,17 +7,17 @@
 //
 // Method. Every coefficient of the segment is a cubic in T (closed_form.hpp), so each
 // constraint of feasibility.hpp / safety_sphere.hpp is a *bivariate* polynomial G(tau, T)
-// (degree <= 14 in tau, <= 6 in T). On a box tau in [0,1] x T in [Ta, Tb] its tensor
-// Bernstein coefficients bound it, and an end row of a tau-strip is G at one fixed tau as a
-// polynomial in T. Branch and bound over T, leftmost interval first:
-//   - every constraint proven >= 0 on the box      -> all of [Ta, Tb] feasible: answer Ta;
-//   - some constraint < 0 for all T at one tau     -> [Ta, Tb] infeasible, discard;
-//   - otherwise split T (and tau inside the test), down to the resolution dT, where Ta and
-//     Tb are tried with the univariate certified checks.
-// The answer is always re-certified with the univariate checks at that exact T, and every
-// discarded interval carries a proof of infeasibility, so: the T returned is feasible, and
-// no feasible T lies below it except inside unresolved leaves narrower than dT (counted in
-// MinimalTimeResult::unresolved). "none in [Tmin, Tmax]" is reported as such.
+// (degree <= 14 in tau, <= 6 in T). Branch and bound over T, leftmost interval first:
+//   - the left end Ta passes the univariate certified checks -> it is the answer (every T
+//     left of it has been proven infeasible already);
+//   - else the constraint broken at Ta, at the same tau, is tested as a polynomial in T
+//     over [Ta, Tb] (one row of G in Bernstein form): all < 0 proves [Ta, Tb] infeasible;
+//   - else a tensor-Bernstein box test of that constraint (tau strips, end rows) may;
+//   - else split T, down to the resolution dT, where Tb and both constraints get one
+//     more, harder try; a leaf still open is counted as `unresolved` and skipped.
+// So the T returned is certified feasible, and no feasible T lies below it except inside
+// unresolved leaves narrower than dT (MinimalTimeResult::unresolved, ReplanOutput::
+// unresolved). "None in [Tmin, Tmax]" is reported as such.
 #pragma once
 
 #include <act/planning/bernstein.hpp>

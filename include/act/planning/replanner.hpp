@@ -147,6 +147,7 @@ struct ReplanOutput {
   bool undecided = false;                ///< that violation was "could not prove", not a witness
   S violation_time = S(0);               ///< s into the rejected segment
   S initial_duration = S(0);             ///< T0 from the trapezoidal profile
+  int unresolved = 0;                    ///< minimal_time: undecided leaves (a feasible T < the answer may hide there)
 };
 
 template <typename S>
@@ -239,6 +240,7 @@ class Replanner {
     if (p_.timing == TimingPolicy::minimal_time) {
       const MinimalTimeResult<S> r = search(fam, in, out.initial_duration, true);
       out.checks += r.intervals;
+      out.unresolved += r.unresolved;
       if (r.found) {
         out.segment = fam.at(r.duration);
         return PlanStatus::ok;
