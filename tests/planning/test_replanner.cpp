@@ -3,7 +3,20 @@
 #include "check.hpp"
 #include "random_cases.hpp"
 
+#include <atomic>
+#include <cstdlib>
 #include <limits>
+#include <new>
+
+// Counts heap allocations, to prove update() allocates nothing.
+static std::atomic<long> g_allocations{0};
+void* operator new(std::size_t n) {
+  ++g_allocations;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 using namespace act::planning;
 using V3 = Vec3<double>;
@@ -182,6 +195,26 @@ int main() {
     std::printf("3000 random cases: paper ok %ld, minimal_time ok %ld (%ld where the paper fails)\n", paper_ok,
                 exact_ok, exact_not_paper);
     ACT_CHECK(exact_ok >= paper_ok);
+  }
+  // No allocation in the per-frame path, for every policy and fallback.
+  {
+    std::vector<ReplanInput<double>> ins;
+    testing::RandomCases cases(5);
+    for (int i = 0; i < 500; ++i) ins.push_back(cases.next());
+    std::vector<Replanner<double>> planners;
+    for (TimingPolicy t : {TimingPolicy::paper_stretch, TimingPolicy::minimal_time})
+      for (Fallback f : {Fallback::none, Fallback::natural_end, Fallback::brake, Fallback::natural_then_brake}) {
+        ReplanParameters<double> p;
+        p.timing = t;
+        p.fallback = f;
+        planners.emplace_back(p);
+      }
+    ReplanOutput<double> o;
+    const long before = g_allocations.load();
+    for (const auto& pl : planners)
+      for (const auto& in : ins) pl.update(in, o);
+    const long after = g_allocations.load();  // read before ACT_CHECK builds its message string
+    ACT_CHECK(after == before);
   }
   return act::test::finish();
 }
