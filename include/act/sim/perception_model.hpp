@@ -1,0 +1,88 @@
+// act/sim/perception_model.hpp: what the drone's perception delivers from the true pose.
+//
+// The cinematographer never sees the MoCap ground truth directly: it gets a measured
+// skeleton, as the stereo pipeline (Sec. III.A) would deliver it. Models:
+//   PerfectPerception      the truth itself (the paper's Sec. VI.B camera-planning test);
+//   FaultInjection         a wrapper that drops joints and blanks whole frames (NaN) at
+//                          seeded random, to test that the loop survives bad input;
+//   stereo-like noise      act::sim::StereoNoisePerception (stereo_perception.hpp), the
+//                          refinement issue's noise model behind this interface.
+// measure() is called once per camera frame, never throws and does not allocate.
+#pragma once
+
+#include <act/core/skeleton.hpp>
+
+#include <cstdint>
+#include <limits>
+#include <random>
+
+namespace act::sim {
+
+class PerceptionModel {
+ public:
+  virtual ~PerceptionModel() = default;
+  /// Restarts the model's random stream (so every compared system sees the same measurements).
+  virtual void reset() {}
+  /// The measurement at time t of the true pose `truth` (world frame), seen from `camera_position`.
+  virtual void measure(double t, const SkeletonFrame<double>& truth, const Eigen::Vector3d& camera_position,
+                       SkeletonFrame<double>& out) noexcept = 0;
+};
+
+class PerfectPerception final : public PerceptionModel {
+ public:
+  void measure(double, const SkeletonFrame<double>& truth, const Eigen::Vector3d&,
+               SkeletonFrame<double>& out) noexcept override {
+    out = truth;
+  }
+};
+
+/// Drops joints and whole frames from another model's output. A dropped frame has every
+/// joint invalid and every position NaN (what a perception failure hands over); a dropped
+/// joint is invalid with NaN position. A "poisoned" joint keeps its valid bit but holds a
+/// NaN, the kind of bug a caller can make: the cinematographer must reject it, not propagate it.
+class FaultInjection final : public PerceptionModel {
+ public:
+  struct Params {
+    double joint_drop_probability = 0.1;
+    double frame_drop_probability = 0.05;
+    double poisoned_joint_probability = 0.0;
+    std::uint64_t seed = 1;
+  };
+  FaultInjection(PerceptionModel& inner, Params p) : inner_(inner), p_(p), rng_(p.seed) {}
+
+  void reset() override {
+    inner_.reset();
+    rng_.seed(p_.seed);
+  }
+  void measure(double t, const SkeletonFrame<double>& truth, const Eigen::Vector3d& cam,
+               SkeletonFrame<double>& out) noexcept override {
+    inner_.measure(t, truth, cam, out);
+    if (u_(rng_) < p_.frame_drop_probability) {
+      out.positions.setConstant(std::numeric_limits<double>::quiet_NaN());
+      out.valid.reset();
+      ++frames_dropped_;
+      return;
+    }
+    for (int j = 0; j < kJointCount; ++j) {
+      if (u_(rng_) < p_.joint_drop_probability) {
+        out.invalidate(static_cast<Joint>(j));
+        ++joints_dropped_;
+      } else if (u_(rng_) < p_.poisoned_joint_probability) {
+        out.positions(0, j) = std::numeric_limits<double>::quiet_NaN();  // valid bit left set on purpose
+        ++joints_poisoned_;
+      }
+    }
+  }
+  long frames_dropped() const noexcept { return frames_dropped_; }
+  long joints_dropped() const noexcept { return joints_dropped_; }
+  long joints_poisoned() const noexcept { return joints_poisoned_; }
+
+ private:
+  PerceptionModel& inner_;
+  Params p_;
+  std::mt19937_64 rng_;
+  std::uniform_real_distribution<double> u_{0.0, 1.0};
+  long frames_dropped_ = 0, joints_dropped_ = 0, joints_poisoned_ = 0;
+};
+
+}  // namespace act::sim

@@ -1,0 +1,82 @@
+// act/sim/records.hpp: what the simulator records per frame, along the flown path, and per clip.
+#pragma once
+
+#include <act/sim/metrics.hpp>
+
+#include <Eigen/Core>
+
+#include <limits>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace act::sim {
+
+inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+/// One camera frame (t = k / rate): the drone as flown up to t, the camera as it captured
+/// the frame (yaw of the drone, gimbal pitch of the last command), the truth, the metrics,
+/// and what the system decided at t.
+struct FrameRecord {
+  double t = 0;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+  Eigen::Vector3d acceleration = Eigen::Vector3d::Zero();
+  Eigen::Vector3d jerk = Eigen::Vector3d::Zero();
+  double yaw = 0;             ///< rad (ENU, continuous)
+  double gimbal_pitch = 0;    ///< rad (up positive) the frame was captured with
+  Eigen::Vector3d subject_centre = Eigen::Vector3d::Constant(kNaN);  ///< truth, mean of the valid joints
+  double angle_to_best_view_deg = kNaN;  ///< Fig. 11 quality; NaN when the true pose has no best view
+  double projected_spread = kNaN;        ///< spread of the true pose in the image (see docs/sim.md)
+  bool in_frame = false;                 ///< every true joint inside the stated FOV
+  double distance_m = kNaN;              ///< camera to subject centre
+  double nearest_joint_m = kNaN;         ///< camera to the nearest true joint
+  int measured_joints = 0;               ///< valid joints the perception model delivered
+  bool replanned = false;                ///< the system handed over a new segment at t
+  std::string status;                    ///< the system's status code at t (to_string of its enum)
+  int retries = 0;                       ///< time stretches the planner needed (Sec. IV.B)
+  Eigen::Vector3d target = Eigen::Vector3d::Constant(kNaN);  ///< the viewpoint aimed at (NaN: none)
+};
+
+/// One sample of the flown path, taken `substeps` times per frame interval.
+struct PathSample {
+  double t = 0;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+  Eigen::Vector3d acceleration = Eigen::Vector3d::Zero();
+  double yaw = 0;
+  double distance_m = kNaN;  ///< to the subject centre interpolated at t
+};
+
+/// Per clip, per system.
+struct ClipSummary {
+  std::string clip;
+  std::string system;
+  long frames = 0;
+  double duration_s = 0;
+  AngleHistogram angles;
+  double mean_angle_deg = kNaN;
+  double median_angle_deg = kNaN;
+  double fraction_in_frame = kNaN;
+  double mean_projected_spread = kNaN;
+  double min_distance_m = kNaN;       ///< over every path sample (continuous-time check)
+  double min_nearest_joint_m = kNaN;  ///< over every path sample
+  double max_speed = 0, max_acceleration = 0, max_jerk = 0, rms_jerk = 0;
+  long speed_violations = 0;         ///< path samples with |v| > vmax
+  long acceleration_violations = 0;  ///< path samples with |a| > amax
+  long replans = 0;
+  double max_continuity_error_position = 0;      ///< |new segment(0) - flown state| at re-plans, m
+  double max_continuity_error_velocity = 0;      ///< m/s
+  double max_continuity_error_acceleration = 0;  ///< m/s^2
+  double path_length_m = 0;
+  std::map<std::string, long> status_counts;  ///< frames per status code
+  double wall_time_s = 0;                      ///< simulation time without video
+};
+
+struct ClipResult {
+  ClipSummary summary;
+  std::vector<FrameRecord> frames;
+  std::vector<PathSample> path;
+};
+
+}  // namespace act::sim

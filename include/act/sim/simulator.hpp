@@ -1,0 +1,276 @@
+// act/sim/simulator.hpp: the MoCap flight simulator (issue 6, the paper's Sec. VI.B set-up).
+//
+// One clip, one camera system. At every camera frame t_k = k / rate:
+//   1. the drone's state at t_k is the state actually flown (the segment of the last
+//      re-plan sampled exactly, or the first-order lag model of drone_state.hpp);
+//   2. the perception model turns the true pose into the measured one;
+//   3. the system decides (its re-plan starts from the flown state of step 1);
+//   4. a new segment replaces the old one at t_k; the simulator measures how far its
+//      start is from the flown state (continuity, must be ~0: the planner fixes the start);
+//   5. the drone flies until t_{k+1}, sampled `substeps` times, and every sample is
+//      checked against the limits and the subject's clearance (the subject between two
+//      frames is the linear interpolation of the clip).
+// Every system compared starts from the same initial relative pose (InitialPose), and
+// the same perception sequence (the model is reset before each run).
+//
+// A System provides
+//   void reset(const DroneState& start, double gimbal_pitch);
+//   SystemCommand<Plan> step(double t, const SkeletonFrame<double>& measured, const DroneState& now);
+// and PlanTraits<Plan> says how to sample its segment type. Set-up only: the simulator
+// allocates its records up front; it is not a per-frame library path.
+#pragma once
+
+#include <act/core/error.hpp>
+#include <act/core/frames.hpp>
+#include <act/core/skeleton.hpp>
+#include <act/sim/clip_replay.hpp>
+#include <act/sim/drone_state.hpp>
+#include <act/sim/metrics.hpp>
+#include <act/sim/perception_model.hpp>
+#include <act/sim/records.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace act::sim {
+
+/// How to sample a segment type: specialise with
+///   static double duration(const Plan&);
+///   static void sample(const Plan&, double tau, DroneState&);  // tau in [0, inf): the
+///     segment's own behaviour past its end (e.g. hold) is the plan's business.
+template <typename Plan>
+struct PlanTraits;
+
+/// What a system hands the simulator at one frame.
+template <typename Plan>
+struct SystemCommand {
+  const Plan* plan = nullptr;  ///< new segment starting now; nullptr: keep flying the current one
+  double gimbal_pitch = 0;     ///< rad, up positive, held until the next frame
+  std::string_view status;     ///< the system's status code (to_string of its enum)
+  int retries = 0;
+  Eigen::Vector3d target = Eigen::Vector3d::Constant(kNaN);
+};
+
+/// Where the drone starts, relative to the subject's first pose: `distance_m` in front of
+/// the subject (the horizontal facing from the shoulders and the up axis), `height_m`
+/// above the subject's centre, yawed and pitched at the centre. Same for every system.
+struct InitialPose {
+  double distance_m = 4.0;
+  double height_m = 1.5;
+  double bearing_deg = 0;  ///< rotation of the start point about the subject, CCW from its front
+  void validate() const {
+    if (!(distance_m > 0) || !std::isfinite(distance_m)) throw InvalidParameter("InitialPose::distance_m", "must be > 0");
+    if (!std::isfinite(height_m)) throw InvalidParameter("InitialPose::height_m", "must be finite");
+    if (!std::isfinite(bearing_deg)) throw InvalidParameter("InitialPose::bearing_deg", "must be finite");
+  }
+};
+
+struct SimParams {
+  InitialPose initial;
+  TrackingModel tracking;
+  FieldOfView fov;
+  int substeps = 10;  ///< path samples per frame interval (limit and clearance checks, CSV)
+  double vmax = 1.5;  ///< m/s, for counting violations (the planner's limit, Sec. IV.B)
+  double amax = 2.5;  ///< m/s^2
+  double limit_tolerance = 1e-6;  ///< relative slack of the violation count (float round-off)
+  /// The best-view axis of the true pose, for the Fig. 11 metric; false = undefined at this frame.
+  bool (*best_view_axis)(const SkeletonFrame<double>&, Eigen::Vector3d& axis) = nullptr;
+  /// The spread of the true pose in the image of a camera (position, yaw, pitch); optional.
+  double (*projected_spread)(const SkeletonFrame<double>&, const Eigen::Vector3d&, double, double) = nullptr;
+  void validate() const {
+    initial.validate();
+    if (substeps < 1 || substeps > 1000) throw InvalidParameter("SimParams::substeps", "must be in [1, 1000]");
+    if (!(vmax > 0) || !(amax > 0)) throw InvalidParameter("SimParams::vmax", "vmax and amax must be > 0");
+    if (tracking.lag_s < 0 || !(tracking.substep_s > 0)) throw InvalidParameter("SimParams::tracking", "lag_s >= 0, substep_s > 0");
+  }
+};
+
+/// The subject's horizontal facing from the shoulders ((left - right) x up); +x when undefined.
+inline Eigen::Vector3d subject_facing(const SkeletonFrame<double>& f) noexcept {
+  if (f.is_valid(Joint::LeftShoulder) && f.is_valid(Joint::RightShoulder)) {
+    Eigen::Vector3d d = (f.position(Joint::LeftShoulder) - f.position(Joint::RightShoulder)).cross(Eigen::Vector3d::UnitZ());
+    d.z() = 0;
+    if (d.norm() > 1e-6) return d.normalized();
+  }
+  return Eigen::Vector3d::UnitX();
+}
+
+/// The start state of InitialPose for a clip's first frame (at rest), and the gimbal pitch
+/// that centres the subject.
+inline DroneState initial_state(const SkeletonFrame<double>& first, const InitialPose& ip, double& gimbal_pitch) {
+  Eigen::Vector3d c;
+  if (!centroid(first, c)) throw InvalidParameter("clip", "the first frame has no valid joint");
+  const Eigen::Vector3d fwd = subject_facing(first);
+  const double b = ip.bearing_deg * frames::pi<double>() / 180.0;
+  const Eigen::Vector3d dir = Eigen::AngleAxisd(b, Eigen::Vector3d::UnitZ()) * fwd;
+  DroneState s;
+  s.position = c + ip.distance_m * dir + Eigen::Vector3d(0, 0, ip.height_m);
+  double yaw = 0;
+  frames::yaw_pitch_from_direction<double>(c - s.position, yaw, gimbal_pitch);
+  s.yaw = yaw;
+  return s;
+}
+
+/// Runs `system` over `clip`. `name` and `system_name` label the summary.
+template <typename Plan, typename System>
+ClipResult simulate(const ClipReplay& clip, System& system, PerceptionModel& perception, const SimParams& p,
+                    const std::string& name, const std::string& system_name) {
+  p.validate();
+  using Traits = PlanTraits<Plan>;
+  const auto wall0 = std::chrono::steady_clock::now();
+  ClipResult R;
+  R.frames.reserve(clip.size());
+  R.path.reserve(clip.size() * static_cast<std::size_t>(p.substeps) + 1);
+  ClipSummary& S = R.summary;
+  S.clip = name;
+  S.system = system_name;
+
+  perception.reset();
+  double gimbal = 0;
+  DroneState state = initial_state(clip.frame(0), p.initial, gimbal);
+  system.reset(state, gimbal);
+
+  // The segment being flown and when it started; before the first re-plan the drone hovers.
+  Plan plan{};
+  bool have_plan = false;
+  double plan_t0 = 0;
+  const DroneState hover = state;
+  auto reference = [&](double t, DroneState& out) {
+    if (have_plan) Traits::sample(plan, t - plan_t0, out);
+    else out = hover;
+  };
+
+  SkeletonFrame<double> measured, truth_at;
+  std::vector<double> angles;
+  angles.reserve(clip.size());
+  double sum_spread = 0, sum_jerk2 = 0;
+  long n_spread = 0, n_in_frame = 0, n_jerk = 0;
+  const double vlim = p.vmax * (1 + p.limit_tolerance), alim = p.amax * (1 + p.limit_tolerance);
+
+  auto check_sample = [&](double t, const DroneState& s) {
+    PathSample ps;
+    ps.t = t;
+    ps.position = s.position;
+    ps.velocity = s.velocity;
+    ps.acceleration = s.acceleration;
+    ps.yaw = s.yaw;
+    clip.pose_at(t, truth_at);
+    Eigen::Vector3d c;
+    if (centroid(truth_at, c)) {
+      ps.distance_m = (s.position - c).norm();
+      S.min_distance_m = std::isnan(S.min_distance_m) ? ps.distance_m : std::min(S.min_distance_m, ps.distance_m);
+      for (int j = 0; j < kJointCount; ++j)
+        if (truth_at.valid.test(static_cast<std::size_t>(j))) {
+          const double d = (s.position - truth_at.positions.col(j)).norm();
+          S.min_nearest_joint_m = std::isnan(S.min_nearest_joint_m) ? d : std::min(S.min_nearest_joint_m, d);
+        }
+    }
+    const double v = s.velocity.norm(), a = s.acceleration.norm(), j = s.jerk.norm();
+    S.max_speed = std::max(S.max_speed, v);
+    S.max_acceleration = std::max(S.max_acceleration, a);
+    S.max_jerk = std::max(S.max_jerk, j);
+    sum_jerk2 += j * j;
+    ++n_jerk;
+    if (v > vlim) ++S.speed_violations;
+    if (a > alim) ++S.acceleration_violations;
+    if (!R.path.empty()) S.path_length_m += (s.position - R.path.back().position).norm();
+    R.path.push_back(ps);
+  };
+
+  check_sample(0.0, state);
+  for (std::size_t k = 0; k < clip.size(); ++k) {
+    const double t = clip.time(k);
+    const SkeletonFrame<double>& truth = clip.frame(k);
+    // 1-2. The camera captured frame k from the flown state with the gimbal of the last command.
+    FrameRecord fr;
+    fr.t = t;
+    fr.position = state.position;
+    fr.velocity = state.velocity;
+    fr.acceleration = state.acceleration;
+    fr.jerk = state.jerk;
+    fr.yaw = state.yaw;
+    fr.gimbal_pitch = gimbal;
+    Eigen::Vector3d c;
+    if (centroid(truth, c)) {
+      fr.subject_centre = c;
+      fr.distance_m = (state.position - c).norm();
+      double dmin = kNaN;
+      for (int j = 0; j < kJointCount; ++j)
+        if (truth.valid.test(static_cast<std::size_t>(j))) {
+          const double d = (state.position - truth.positions.col(j)).norm();
+          dmin = std::isnan(dmin) ? d : std::min(dmin, d);
+        }
+      fr.nearest_joint_m = dmin;
+      Eigen::Vector3d axis;
+      if (p.best_view_axis != nullptr && p.best_view_axis(truth, axis)) {
+        fr.angle_to_best_view_deg = angle_to_axis_deg(state.position, c, axis);
+        S.angles.add(fr.angle_to_best_view_deg);
+        if (std::isfinite(fr.angle_to_best_view_deg)) angles.push_back(fr.angle_to_best_view_deg);
+      }
+      if (p.projected_spread != nullptr) {
+        fr.projected_spread = p.projected_spread(truth, state.position, state.yaw, gimbal);
+        if (std::isfinite(fr.projected_spread)) {
+          sum_spread += fr.projected_spread;
+          ++n_spread;
+        }
+      }
+    }
+    fr.in_frame = p.fov.contains(truth, state.position, state.yaw, gimbal);
+    n_in_frame += fr.in_frame ? 1 : 0;
+    perception.measure(t, truth, state.position, measured);
+    fr.measured_joints = static_cast<int>(measured.valid.count());
+
+    // 3-4. The decision, from the flown state.
+    const SystemCommand<Plan> cmd = system.step(t, measured, state);
+    fr.status = std::string(cmd.status);
+    fr.retries = cmd.retries;
+    fr.target = cmd.target;
+    ++S.status_counts[fr.status];
+    gimbal = cmd.gimbal_pitch;
+    if (cmd.plan != nullptr) {
+      plan = *cmd.plan;
+      have_plan = true;
+      plan_t0 = t;
+      fr.replanned = true;
+      ++S.replans;
+      DroneState s0;
+      Traits::sample(plan, 0.0, s0);
+      S.max_continuity_error_position = std::max(S.max_continuity_error_position, (s0.position - state.position).norm());
+      S.max_continuity_error_velocity = std::max(S.max_continuity_error_velocity, (s0.velocity - state.velocity).norm());
+      S.max_continuity_error_acceleration =
+          std::max(S.max_continuity_error_acceleration, (s0.acceleration - state.acceleration).norm());
+    }
+    R.frames.push_back(fr);
+
+    // 5. Fly to the next frame (or one nominal interval past the last one).
+    const double t_next = k + 1 < clip.size() ? clip.time(k + 1) : t + 1.0 / clip.rate_hz();
+    const double h = (t_next - t) / p.substeps;
+    for (int i = 1; i <= p.substeps; ++i) {
+      const double ti = t + i * h;
+      if (p.tracking.lag_s > 0) advance_lagged(state, ti - h, h, p.tracking, reference);
+      else reference(ti, state);
+      check_sample(ti, state);
+    }
+  }
+
+  S.frames = static_cast<long>(R.frames.size());
+  S.duration_s = clip.duration();
+  if (!angles.empty()) {
+    double sum = 0;
+    for (double a : angles) sum += a;
+    S.mean_angle_deg = sum / double(angles.size());
+    std::nth_element(angles.begin(), angles.begin() + static_cast<long>(angles.size() / 2), angles.end());
+    S.median_angle_deg = angles[angles.size() / 2];
+  }
+  S.fraction_in_frame = S.frames > 0 ? double(n_in_frame) / double(S.frames) : kNaN;
+  S.mean_projected_spread = n_spread > 0 ? sum_spread / double(n_spread) : kNaN;
+  S.rms_jerk = n_jerk > 0 ? std::sqrt(sum_jerk2 / double(n_jerk)) : 0;
+  S.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return R;
+}
+
+}  // namespace act::sim
