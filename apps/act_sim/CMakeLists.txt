@@ -1,0 +1,23 @@
+# act_sim: the MoCap flight simulator (ACT vs the Active Track baseline on CMU clips).
+find_package(CLI11 CONFIG QUIET)
+# Needs the mocap, refinement, viewpoint and planning components (built on their own branches).
+foreach(_h mocap/load.hpp refinement/polynomial_refiner.hpp viewpoint/viewpoint_selector.hpp planning/replanner.hpp)
+  if(NOT EXISTS ${PROJECT_SOURCE_DIR}/include/act/${_h})
+    message(STATUS "act: act_sim needs include/act/${_h}; skipped")
+    return()
+  endif()
+endforeach()
+if(NOT CLI11_FOUND OR NOT TARGET act::perception)
+  message(STATUS "act: act_sim needs CLI11 and OpenCV (act::perception); skipped")
+  return()
+endif()
+add_executable(act_sim main.cpp)
+target_link_libraries(act_sim PRIVATE act::core act::perception CLI11::CLI11 act_warnings)
+install(TARGETS act_sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The gnuplot scripts are committed here and compiled into the app, which writes them
+# next to its data and runs gnuplot on them (so an installed act_sim needs no repo files).
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/fig11.gp ACT_FIG11_GP)
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/fig12.gp ACT_FIG12_GP)
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/plot_scripts.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/plot_scripts.hpp @ONLY)
+target_include_directories(act_sim PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS fig11.gp fig12.gp)

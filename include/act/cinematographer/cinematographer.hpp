@@ -1,0 +1,254 @@
+// act/cinematographer/cinematographer.hpp: the paper's per-frame camera loop (Sec. IV, Fig. 6).
+//
+// One update per camera frame (25 Hz on the paper's stereo rig):
+//   1. refine     the measured 3D skeleton through the temporal model (Sec. III.B: the
+//                 polynomial predictor + voter by default, or act::KalmanRefiner);
+//   2. predict    the pose at the next frame, t + 1/camera_rate (Sec. IV: "we predict the
+//                 human pose in the next frame ... and then calculate the best viewpoint");
+//   3. select     the next best viewpoint of that pose (Sec. IV.A, Eq. 4-6, with the gate
+//                 and the pitch and height limits);
+//   4. re-plan    one min-snap segment from the drone's current state (fixed up to jerk, so
+//                 the flown path stays C^3) to that viewpoint, certified against the limits
+//                 and the safety sphere around the subject's predicted motion (Sec. IV.B).
+// It returns the segment to fly (or none: keep flying the current one, the paper's "do not
+// move the camera"), the gimbal pitch that centres the predicted subject from where the drone
+// will be at the next frame, and a status with its reason.
+//
+// Choices the paper leaves open (documented in docs/cinematographer.md):
+//  * A held viewpoint (Eq. 6 gate, degenerate pose) keeps its direction around the moving
+//    subject (ViewpointSelector's HoldMode::direction) and IS re-planned to, so the camera
+//    keeps its angle on a walking subject instead of being left behind
+//    (`replan_held_views = false` is the literal "do not move").
+//  * The safety sphere is checked against the subject centre predicted with the model's
+//    velocity at t (constant velocity over the segment, clamped to max_subject_speed).
+//  * Gimbal: pitch of the line from the drone's position at the next frame (on the segment
+//    it will fly) to the predicted subject centre, within the gimbal's range.
+//
+// Memory: fixed after construction (the refiner's windows, the selector's history, one
+// segment). update() is noexcept and allocation-free; parameters are validated once by
+// the constructor, which throws act::InvalidParameter naming the field.
+#pragma once
+
+#include <act/core/error.hpp>
+#include <act/core/frames.hpp>
+#include <act/core/skeleton.hpp>
+#include <act/planning/replanner.hpp>
+#include <act/refinement/polynomial_refiner.hpp>
+#include <act/viewpoint/viewpoint_selector.hpp>
+
+#include <cmath>
+#include <cstdint>
+#include <string_view>
+
+namespace act::cinematographer {
+
+/// Every parameter of the loop, defaulting to the paper's values.
+template <typename Scalar = double, typename RefinerParams = PolynomialRefinerParams>
+struct CinematographerParams {
+  Scalar camera_rate_hz = 25;  ///< frame rate of the perception (Sec. V: 25 fps stereo); the prediction horizon is one frame
+  /// Sec. III.B: N = 15, n = 5, w = 200, voter threshold 0.5 m (per joint).
+  RefinerParams refinement{};
+  /// Sec. IV.A: r0 = 3 m, k = 0.4, epsilon threshold 1.5, pitch in [-45, +15] deg, min height 0.3 m.
+  viewpoint::ViewpointOptions<Scalar> viewpoint{};
+  /// Sec. IV.B: vmax 1.5 m/s, amax 2.5 m/s^2, T stretched x1.2 at most 5 times, safety radius 2 m, min-snap (k = 4).
+  planning::ReplanParameters<Scalar> planning{};
+  bool replan_held_views = true;        ///< re-plan to a held (gated / degenerate) view; false: keep flying
+  Scalar max_subject_speed = 12;        ///< m/s, clamp of the velocity used for the safety sphere
+  Scalar gimbal_min_pitch = viewpoint::deg(Scalar(-90));  ///< rad, gimbal range (Zenmuse X3: -90 .. +30 deg)
+  Scalar gimbal_max_pitch = viewpoint::deg(Scalar(30));
+  int min_refined_joints = 3;           ///< fewer refined joints: no subject this frame
+
+  void validate() const {
+    if (!(camera_rate_hz > 0) || !std::isfinite(camera_rate_hz))
+      throw InvalidParameter("camera_rate_hz", "must be finite and > 0");
+    viewpoint.validate();
+    planning.validate();
+    if (!(max_subject_speed >= 0) || !std::isfinite(max_subject_speed))
+      throw InvalidParameter("max_subject_speed", "must be finite and >= 0");
+    const Scalar half_pi = frames::pi<Scalar>() / 2;
+    if (!(gimbal_min_pitch >= -half_pi && gimbal_min_pitch <= gimbal_max_pitch && gimbal_max_pitch <= half_pi))
+      throw InvalidParameter("gimbal_min_pitch", "need -pi/2 <= gimbal_min_pitch <= gimbal_max_pitch <= pi/2");
+    if (min_refined_joints < 1 || min_refined_joints > kJointCount)
+      throw InvalidParameter("min_refined_joints", "must be in [1, 13]");
+  }
+};
+
+/// What one update did. The first two carry a new segment.
+enum class CinematographerStatus : std::uint8_t {
+  new_view,            ///< fresh best view (Eq. 5, maybe clamped), segment re-planned
+  held_view,           ///< view skipped (gate / degenerate pose), re-planned to the held direction
+  plan_rejected,       ///< no segment (see plan_status): keep flying the current one
+  view_skipped,        ///< held view and replan_held_views == false: keep flying the current one
+  no_subject,          ///< too few joints after refinement and no model: keep flying, gimbal held
+  rejected_time,       ///< t not finite or not after the previous frame: nothing changed
+  invalid_drone_state, ///< NaN/inf in the drone state: nothing planned
+};
+
+constexpr std::string_view to_string(CinematographerStatus s) noexcept {
+  switch (s) {
+    case CinematographerStatus::new_view: return "new_view";
+    case CinematographerStatus::held_view: return "held_view";
+    case CinematographerStatus::plan_rejected: return "plan_rejected";
+    case CinematographerStatus::view_skipped: return "view_skipped";
+    case CinematographerStatus::no_subject: return "no_subject";
+    case CinematographerStatus::rejected_time: return "rejected_time";
+    case CinematographerStatus::invalid_drone_state: return "invalid_drone_state";
+  }
+  return "unknown";
+}
+
+constexpr bool has_segment(CinematographerStatus s) noexcept {
+  return s == CinematographerStatus::new_view || s == CinematographerStatus::held_view;
+}
+
+template <typename Scalar = double>
+struct CinematographerOutput {
+  CinematographerStatus status = CinematographerStatus::no_subject;
+  planning::PlanStatus plan_status = planning::PlanStatus::invalid_input;      ///< when a re-plan was tried
+  viewpoint::ViewpointStatus view_status = viewpoint::ViewpointStatus::invalid_input;
+  RefineCode refine_code = RefineCode::Ok;
+  bool replan_tried = false;
+  planning::MinSnapSegment<Scalar> segment;  ///< valid when has_segment(status); starts at t
+  int retries = 0;                          ///< planner stretches (Sec. IV.B)
+  Scalar gimbal_pitch = 0;                  ///< rad, up positive, to hold until the next frame
+  viewpoint::Viewpoint<Scalar> viewpoint;   ///< the viewpoint aimed at (valid when replan_tried or held)
+  int refined_joints = 0;                   ///< valid joints after refinement
+  int model_joints = 0;                     ///< of those, taken from the model (outlier, missing, NaN)
+
+  bool has_segment() const noexcept { return cinematographer::has_segment(status); }
+};
+
+/// The paper's loop. Refiner: act::PolynomialRefiner (default) or act::KalmanRefiner.
+template <typename Scalar = double, typename Refiner = PolynomialRefiner<Scalar>>
+class Cinematographer {
+ public:
+  using Params = CinematographerParams<Scalar, typename Refiner::Params>;
+  using Frame = SkeletonFrame<Scalar>;
+  using Vec3 = Eigen::Matrix<Scalar, 3, 1>;
+  using State = planning::DroneState<Scalar>;
+  using Output = CinematographerOutput<Scalar>;
+
+  explicit Cinematographer(const Params& p = {})
+      : p_((p.validate(), p)), refiner_(p.refinement), selector_(p.viewpoint), planner_(p.planning) {}
+
+  const Params& params() const noexcept { return p_; }
+
+  /// Forgets every history (refiner windows, speed estimate, previous viewpoint, gimbal).
+  void reset(Scalar gimbal_pitch = 0) noexcept {
+    refiner_.reset();
+    selector_.reset();
+    gimbal_ = gimbal_pitch;
+  }
+
+  /// One frame. `t` the measurement time (s, increasing), `measured` the 3D skeleton in W
+  /// with per-joint validity, `drone` the state of the trajectory being flown at t.
+  /// noexcept, no allocation; the result always has a finite gimbal pitch.
+  void update(Scalar t, const Frame& measured, const State& drone, Output& out) noexcept {
+    out.status = CinematographerStatus::no_subject;
+    out.replan_tried = false;
+    out.retries = 0;
+    out.gimbal_pitch = gimbal_;
+    out.refined_joints = 0;
+    out.model_joints = 0;
+    if (!drone.all_finite()) {
+      out.status = CinematographerStatus::invalid_drone_state;
+      return;
+    }
+    // 1. Refine.
+    const RefineStatus rs = refiner_.update(t, measured, refined_);
+    out.refine_code = rs.code;
+    if (!rs.ok()) {
+      out.status = CinematographerStatus::rejected_time;
+      return;
+    }
+    out.refined_joints = static_cast<int>(refined_.valid.count());
+    for (JointRefinement r : rs.joints) out.model_joints += uses_model(r) ? 1 : 0;
+
+    // 2. Predict the next frame (the model may be missing at start-up: then the refined pose).
+    const Scalar dt = Scalar(1) / p_.camera_rate_hz;
+    if (!refiner_.predict(t + dt, predicted_) || static_cast<int>(predicted_.valid.count()) < p_.min_refined_joints)
+      predicted_ = refined_;
+    Vec3 centre_now;
+    if (static_cast<int>(predicted_.valid.count()) < p_.min_refined_joints || !centroid(refined_, centre_now)) {
+      out.status = CinematographerStatus::no_subject;
+      return;
+    }
+    // Subject motion for the safety sphere: the model's mean joint velocity at t.
+    Vec3 v = Vec3::Zero();
+    if (refiner_.predict_velocity(t, velocity_)) {
+      int n = 0;
+      for (int j = 0; j < kJointCount; ++j)
+        if (velocity_.valid.test(static_cast<std::size_t>(j)) && refined_.valid.test(static_cast<std::size_t>(j)) &&
+            velocity_.positions.col(j).allFinite()) {
+          v += velocity_.positions.col(j);
+          ++n;
+        }
+      if (n > 0) v /= Scalar(n);
+      const Scalar s = v.norm();
+      if (!(s <= p_.max_subject_speed)) v = s > 0 && std::isfinite(s) ? Vec3(v * (p_.max_subject_speed / s)) : Vec3::Zero();
+    }
+
+    // 3. Viewpoint of the predicted pose, from the current camera.
+    out.viewpoint = selector_.update(predicted_, t + dt, viewpoint::CameraState<Scalar>{drone.position, drone.yaw});
+    out.view_status = out.viewpoint.status;
+    const Vec3 centre_next = out.viewpoint.subject_centre;
+    if (out.viewpoint.held && !p_.replan_held_views) {
+      out.status = CinematographerStatus::view_skipped;
+      aim_gimbal(drone.position + drone.velocity * dt, centre_next, out);
+      return;
+    }
+
+    // 4. Re-plan from the flown state.
+    planning::ReplanInput<Scalar> in;
+    in.start = drone;
+    in.target_position = out.viewpoint.position;
+    in.target_yaw = out.viewpoint.yaw;
+    in.subject.position = centre_now;
+    in.subject.velocity = v;
+    in.subject.acceleration.setZero();
+    out.replan_tried = true;
+    out.plan_status = planner_.update(in, plan_);
+    out.retries = plan_.retries;
+    if (planning::has_segment(out.plan_status)) {
+      out.segment = plan_.segment;
+      out.status = out.viewpoint.held ? CinematographerStatus::held_view : CinematographerStatus::new_view;
+      aim_gimbal(out.segment.position(dt), centre_next, out);
+    } else {
+      out.status = CinematographerStatus::plan_rejected;
+      aim_gimbal(drone.position + drone.velocity * dt, centre_next, out);
+    }
+  }
+
+  Output update(Scalar t, const Frame& measured, const State& drone) noexcept {
+    Output o;
+    update(t, measured, drone, o);
+    return o;
+  }
+
+  const Frame& refined() const noexcept { return refined_; }
+  const Frame& predicted() const noexcept { return predicted_; }
+  const Refiner& refiner() const noexcept { return refiner_; }
+  const viewpoint::ViewpointSelector<Scalar>& selector() const noexcept { return selector_; }
+  const planning::Replanner<Scalar>& planner() const noexcept { return planner_; }
+
+ private:
+  void aim_gimbal(const Vec3& camera, const Vec3& centre, Output& out) noexcept {
+    Scalar yaw = 0, pitch = 0;
+    const Vec3 d = centre - camera;
+    if (d.allFinite() && d.norm() > Scalar(1e-6)) {
+      frames::yaw_pitch_from_direction<Scalar>(d, yaw, pitch);
+      gimbal_ = std::clamp(pitch, p_.gimbal_min_pitch, p_.gimbal_max_pitch);
+    }
+    out.gimbal_pitch = gimbal_;
+  }
+
+  Params p_;
+  Refiner refiner_;
+  viewpoint::ViewpointSelector<Scalar> selector_;
+  planning::Replanner<Scalar> planner_;
+  planning::ReplanOutput<Scalar> plan_;
+  Frame refined_, predicted_, velocity_;
+  Scalar gimbal_ = 0;
+};
+
+}  // namespace act::cinematographer
