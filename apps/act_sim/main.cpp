@@ -61,6 +61,7 @@ struct Options {
   double r0 = 3, k = 0.4, gate = 1.5, pitch_min_deg = -45, pitch_max_deg = 15, min_height = 0.3;
   std::string side = "nearer";
   bool hold_replan = true;
+  bool retreat = true;
   // Planning (Sec. IV.B)
   double vmax = 1.5, amax = 2.5, max_yaw_rate_deg = 1.5 / kDeg, stretch = 1.2, safety_radius = 2;
   int retries = 5;
@@ -117,6 +118,7 @@ act::cinematographer::CinematographerParams<double> act_params(const Options& o)
   p.viewpoint.min_height = o.min_height;
   p.viewpoint.side = o.side == "front" ? act::viewpoint::Side::front : act::viewpoint::Side::nearer_camera;
   p.replan_held_views = o.hold_replan;
+  p.retreat_on_rejection = o.retreat;
   return p;
 }
 
@@ -175,6 +177,7 @@ ClipResult run_system(const std::string& sys, const act::sim::ClipReplay& clip, 
       pk.viewpoint = p.viewpoint;
       pk.planning = p.planning;
       pk.replan_held_views = p.replan_held_views;
+      pk.retreat_on_rejection = p.retreat_on_rejection;
       act::sim::ActSystem<act::KalmanRefiner<double>> s(pk);
       return act::sim::simulate<act::sim::Segment>(clip, s, perception, sp, name, sys);
     }
@@ -304,6 +307,9 @@ int main(int argc, char** argv) {
       ->capture_default_str()->group(g_vp);
   app.add_option("--replan-held", o.hold_replan, "Re-plan to a held view (gate/degenerate) that follows the subject; "
                                                "false = the literal 'do not move'.")
+      ->capture_default_str()->group(g_vp);
+  app.add_option("--retreat", o.retreat, "When the segment to the viewpoint is rejected, try one to the current bearing at the "
+                                         "same radius (act's addition); false = keep flying, as the paper.")
       ->capture_default_str()->group(g_vp);
 
   const char* g_pl = "Planning (Sec. IV.B)";

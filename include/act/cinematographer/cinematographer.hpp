@@ -21,6 +21,8 @@
 //    (`replan_held_views = false` is the literal "do not move").
 //  * The safety sphere is checked against the subject centre predicted with the model's
 //    velocity at t (constant velocity over the segment, clamped to max_subject_speed).
+//  * When the segment to the viewpoint is rejected, one retreat segment to the current bearing
+//    at the same radius is tried before keeping the old one (`retreat_on_rejection`).
 //  * Gimbal: pitch of the line from the drone's position at the next frame (on the segment
 //    it will fly) to the predicted subject centre, within the gimbal's range.
 //
@@ -53,6 +55,11 @@ struct CinematographerParams {
   /// Sec. IV.B: vmax 1.5 m/s, amax 2.5 m/s^2, T stretched x1.2 at most 5 times, safety radius 2 m, min-snap (k = 4).
   planning::ReplanParameters<Scalar> planning{};
   bool replan_held_views = true;        ///< re-plan to a held (gated / degenerate) view; false: keep flying
+  /// When the segment to the viewpoint is rejected (limits after the stretches, or the safety
+  /// sphere), re-plan once to the "retreat" viewpoint: the current bearing from the subject at
+  /// the same radius (within the pitch and height limits). Not in the paper, whose answer is
+  /// to keep flying: a subject walking at the drone then walks into it (docs/cinematographer.md).
+  bool retreat_on_rejection = true;
   Scalar max_subject_speed = 12;        ///< m/s, clamp of the velocity used for the safety sphere
   Scalar gimbal_min_pitch = viewpoint::deg(Scalar(-90));  ///< rad, gimbal range (Zenmuse X3: -90 .. +30 deg)
   Scalar gimbal_max_pitch = viewpoint::deg(Scalar(30));
@@ -77,6 +84,8 @@ struct CinematographerParams {
 enum class CinematographerStatus : std::uint8_t {
   new_view,            ///< fresh best view (Eq. 5, maybe clamped), segment re-planned
   held_view,           ///< view skipped (gate / degenerate pose), re-planned to the held direction
+  retreat,             ///< the segment to the viewpoint was rejected (plan_status says why);
+                       ///< re-planned to the current bearing at the viewpoint's radius
   plan_rejected,       ///< no segment (see plan_status): keep flying the current one
   view_skipped,        ///< held view and replan_held_views == false: keep flying the current one
   no_subject,          ///< too few joints after refinement and no model: keep flying, gimbal held
@@ -88,6 +97,7 @@ constexpr std::string_view to_string(CinematographerStatus s) noexcept {
   switch (s) {
     case CinematographerStatus::new_view: return "new_view";
     case CinematographerStatus::held_view: return "held_view";
+    case CinematographerStatus::retreat: return "retreat";
     case CinematographerStatus::plan_rejected: return "plan_rejected";
     case CinematographerStatus::view_skipped: return "view_skipped";
     case CinematographerStatus::no_subject: return "no_subject";
@@ -98,13 +108,16 @@ constexpr std::string_view to_string(CinematographerStatus s) noexcept {
 }
 
 constexpr bool has_segment(CinematographerStatus s) noexcept {
-  return s == CinematographerStatus::new_view || s == CinematographerStatus::held_view;
+  return s == CinematographerStatus::new_view || s == CinematographerStatus::held_view ||
+         s == CinematographerStatus::retreat;
 }
 
 template <typename Scalar = double>
 struct CinematographerOutput {
   CinematographerStatus status = CinematographerStatus::no_subject;
-  planning::PlanStatus plan_status = planning::PlanStatus::invalid_input;      ///< when a re-plan was tried
+  planning::PlanStatus plan_status = planning::PlanStatus::invalid_input;      ///< of the segment to the viewpoint
+  planning::PlanStatus retreat_status = planning::PlanStatus::invalid_input;   ///< of the retreat, when tried
+  Eigen::Matrix<Scalar, 3, 1> target = Eigen::Matrix<Scalar, 3, 1>::Zero();  ///< where the segment goes
   viewpoint::ViewpointStatus view_status = viewpoint::ViewpointStatus::invalid_input;
   RefineCode refine_code = RefineCode::Ok;
   bool replan_tried = false;
@@ -207,16 +220,41 @@ class Cinematographer {
     in.subject.velocity = v;
     in.subject.acceleration.setZero();
     out.replan_tried = true;
+    out.target = in.target_position;
     out.plan_status = planner_.update(in, plan_);
     out.retries = plan_.retries;
     if (planning::has_segment(out.plan_status)) {
       out.segment = plan_.segment;
       out.status = out.viewpoint.held ? CinematographerStatus::held_view : CinematographerStatus::new_view;
       aim_gimbal(out.segment.position(dt), centre_next, out);
-    } else {
-      out.status = CinematographerStatus::plan_rejected;
-      aim_gimbal(drone.position + drone.velocity * dt, centre_next, out);
+      return;
     }
+    // 4b. Retreat: stay on the current bearing at the viewpoint's radius (away from a subject
+    // that comes at the drone), if the planner's start checks passed.
+    if (p_.retreat_on_rejection && (out.plan_status == planning::PlanStatus::enters_safety_sphere ||
+                                    out.plan_status == planning::PlanStatus::infeasible_after_retries ||
+                                    out.plan_status == planning::PlanStatus::no_feasible_time)) {
+      Vec3 off = drone.position - centre_next;
+      if (off.norm() > Scalar(1e-6)) {
+        bool pc = false, hc = false;
+        const Scalar az = std::atan2(off.y(), off.x());
+        const Vec3 dir = viewpoint::detail::limit_direction<Scalar>(Vec3(off.normalized()), centre_next,
+                                                                    out.viewpoint.radius, az, p_.viewpoint, pc, hc);
+        in.target_position = centre_next + out.viewpoint.radius * dir;
+        in.target_yaw = std::atan2(-dir.y(), -dir.x());
+        out.retreat_status = planner_.update(in, plan_);
+        if (planning::has_segment(out.retreat_status)) {
+          out.target = in.target_position;
+          out.retries = plan_.retries;
+          out.segment = plan_.segment;
+          out.status = CinematographerStatus::retreat;
+          aim_gimbal(out.segment.position(dt), centre_next, out);
+          return;
+        }
+      }
+    }
+    out.status = CinematographerStatus::plan_rejected;
+    aim_gimbal(drone.position + drone.velocity * dt, centre_next, out);
   }
 
   Output update(Scalar t, const Frame& measured, const State& drone) noexcept {

@@ -78,10 +78,12 @@ class ActSystem {
     status_ = std::string(cinematographer::to_string(out_.status));
     if (out_.status == S::held_view || out_.status == S::view_skipped)
       status_ += "(" + std::string(detail::view_reason(out_.view_status)) + ")";
-    if (out_.status == S::plan_rejected) status_ += "(" + std::string(planning::to_string(out_.plan_status)) + ")";
+    if (out_.status == S::plan_rejected || out_.status == S::retreat)
+      status_ += "(" + std::string(planning::to_string(out_.plan_status)) + ")";
     if (out_.has_segment() && out_.plan_status == planning::PlanStatus::ok_after_stretch) status_ += "(stretched)";
     c.status = status_;
-    if (out_.replan_tried || out_.status == S::view_skipped) c.target = out_.viewpoint.position;
+    if (out_.has_segment()) c.target = out_.target;
+    else if (out_.replan_tried || out_.status == S::view_skipped) c.target = out_.viewpoint.position;
     if (out_.has_segment()) c.plan = &out_.segment;
     return c;
   }
