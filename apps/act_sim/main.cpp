@@ -71,6 +71,8 @@ struct Options {
   int substeps = 10;
   std::string perception = "perfect";
   double drop_joints = 0, drop_frames = 0, poison_joints = 0;
+  double stereo_mount_pitch_deg = -15;
+  act::sim::StereoNoiseParams stereo{};
   unsigned long seed = 1;
   int video_width = 640;
   double still_at = 0.6;
@@ -164,10 +166,15 @@ struct ClipRun {
 ClipResult run_system(const std::string& sys, const act::sim::ClipReplay& clip, const std::string& name,
                       const Options& o, const act::sim::SimParams& sp) {
   act::sim::PerfectPerception perfect;
-  act::sim::FaultInjection faults(perfect, {o.drop_joints, o.drop_frames, o.poison_joints, o.seed});
+  auto sp_stereo = o.stereo;
+  sp_stereo.seed = o.seed;
+  act::sim::StereoPerception stereo({}, sp_stereo, o.stereo_mount_pitch_deg * kDeg);
+  act::sim::PerceptionModel& base =
+      o.perception == "stereo" ? static_cast<act::sim::PerceptionModel&>(stereo) : perfect;
+  act::sim::FaultInjection faults(base, {o.drop_joints, o.drop_frames, o.poison_joints, o.seed});
   act::sim::PerceptionModel& perception =
       (o.drop_joints > 0 || o.drop_frames > 0 || o.poison_joints > 0) ? static_cast<act::sim::PerceptionModel&>(faults)
-                                                                       : perfect;
+                                                                       : base;
   if (sys == "act") {
     auto p = act_params(o);
     p.planning = plan_params(o);
@@ -280,7 +287,18 @@ int main(int argc, char** argv) {
       ->capture_default_str()->group(g_sim);
   app.add_option("--fov", o.fov_deg, "Horizontal field of view (deg) of the filming camera (Zenmuse X3: 94), 16:9.")
       ->capture_default_str()->group(g_sim);
-  app.add_option("--perception", o.perception, "Perception model: perfect (the truth).")->capture_default_str()->group(g_sim);
+  app.add_option("--perception", o.perception, "Perception model: perfect (the truth, the paper's Sec. VI.B) or stereo "
+                                               "(stereo-like noise of a rig fixed to the drone's front, act::sim::StereoNoise).")
+      ->capture_default_str()->group(g_sim);
+  app.add_option("--stereo-mount-pitch", o.stereo_mount_pitch_deg, "Stereo rig tilt (deg, down negative).")
+      ->capture_default_str()->group(g_sim);
+  app.add_option("--stereo-pixel-sigma", o.stereo.pixel_sigma, "Stereo: keypoint noise (px).")->capture_default_str()->group(g_sim);
+  app.add_option("--stereo-disparity-sigma", o.stereo.disparity_sigma, "Stereo: disparity noise (px).")
+      ->capture_default_str()->group(g_sim);
+  app.add_option("--stereo-outliers", o.stereo.limb_outlier_probability, "Stereo: gross depth outlier probability per limb joint.")
+      ->capture_default_str()->group(g_sim);
+  app.add_option("--stereo-drop", o.stereo.drop_probability, "Stereo: probability a joint is not detected.")
+      ->capture_default_str()->group(g_sim);
   app.add_option("--drop-joints", o.drop_joints, "Probability that a joint is missing in a frame.")->capture_default_str()->group(g_sim);
   app.add_option("--drop-frames", o.drop_frames, "Probability that a whole frame is lost (all NaN).")->capture_default_str()->group(g_sim);
   app.add_option("--poison-joints", o.poison_joints, "Probability that a joint is NaN but flagged valid (a caller bug).")
@@ -331,7 +349,9 @@ int main(int argc, char** argv) {
 
   try {
     g_fov_deg = o.fov_deg;
-    if (o.perception != "perfect") throw std::runtime_error("--perception: only 'perfect' is available in this build");
+    if (o.perception != "perfect" && o.perception != "stereo")
+      throw std::runtime_error("--perception: 'perfect' or 'stereo', not '" + o.perception + "'");
+    o.stereo.validate();
     // Clips, grouped in sets.
     std::vector<std::pair<std::string, fs::path>> clips;  // (set, file)
     for (const auto& a : o.clip_args) clips.emplace_back("clip", resolve_clip(a));

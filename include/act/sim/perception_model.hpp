@@ -5,12 +5,16 @@
 //   PerfectPerception      the truth itself (the paper's Sec. VI.B camera-planning test);
 //   FaultInjection         a wrapper that drops joints and blanks whole frames (NaN) at
 //                          seeded random, to test that the loop survives bad input;
-//   stereo-like noise      act::sim::StereoNoisePerception (stereo_perception.hpp), the
-//                          refinement issue's noise model behind this interface.
+//   StereoPerception       the refinement issue's stereo-like noise model (stereo_noise.hpp:
+//                          depth error growing with distance squared, limb outliers, drops,
+//                          joints outside the stereo camera's view) for a stereo rig fixed
+//                          to the drone's front (yaw of the drone, a fixed mount pitch).
 // measure() is called once per camera frame, never throws and does not allocate.
 #pragma once
 
+#include <act/core/frames.hpp>
 #include <act/core/skeleton.hpp>
+#include <act/sim/stereo_noise.hpp>
 
 #include <cstdint>
 #include <limits>
@@ -23,17 +27,45 @@ class PerceptionModel {
   virtual ~PerceptionModel() = default;
   /// Restarts the model's random stream (so every compared system sees the same measurements).
   virtual void reset() {}
-  /// The measurement at time t of the true pose `truth` (world frame), seen from `camera_position`.
-  virtual void measure(double t, const SkeletonFrame<double>& truth, const Eigen::Vector3d& camera_position,
-                       SkeletonFrame<double>& out) noexcept = 0;
+  /// The measurement at time t of the true pose `truth` (world frame) by the drone at
+  /// `drone_position` with body yaw `drone_yaw` (rad, ENU).
+  virtual void measure(double t, const SkeletonFrame<double>& truth, const Eigen::Vector3d& drone_position,
+                       double drone_yaw, SkeletonFrame<double>& out) noexcept = 0;
 };
 
 class PerfectPerception final : public PerceptionModel {
  public:
-  void measure(double, const SkeletonFrame<double>& truth, const Eigen::Vector3d&,
+  void measure(double, const SkeletonFrame<double>& truth, const Eigen::Vector3d&, double,
                SkeletonFrame<double>& out) noexcept override {
     out = truth;
   }
+};
+
+/// The stereo rig of the paper (Sec. V: two forward-looking global-shutter cameras fixed on
+/// the drone's front) through act::sim::StereoNoise. The rig looks along the drone's yaw,
+/// tilted down by `mount_pitch` (default -15 deg: with the pair's +-28 deg vertical field
+/// of view it covers look pitches of about -43 to +13 deg, which is what the paper's
+/// viewpoint pitch limits of -45 / +15 deg are for: Sec. IV.A, "the stereo camera fails to
+/// track the subject within the field of view").
+class StereoPerception final : public PerceptionModel {
+ public:
+  StereoPerception(const StereoCameraModel& cam = {}, const StereoNoiseParams& p = {},
+                   double mount_pitch = -15 * frames::pi<double>() / 180)
+      : noise_(cam, p), seed_(p.seed), mount_pitch_(mount_pitch) {}
+  void reset() override { noise_.reseed(seed_); }
+  void measure(double, const SkeletonFrame<double>& truth, const Eigen::Vector3d& pos, double yaw,
+               SkeletonFrame<double>& out) noexcept override {
+    StereoCameraPose<double> pose;
+    pose.position = pos;
+    pose.yaw = yaw;
+    pose.pitch = mount_pitch_;
+    noise_.measure(pose, truth, out);
+  }
+
+ private:
+  StereoNoise<double> noise_;
+  std::uint64_t seed_;
+  double mount_pitch_;
 };
 
 /// Drops joints and whole frames from another model's output. A dropped frame has every
@@ -54,9 +86,9 @@ class FaultInjection final : public PerceptionModel {
     inner_.reset();
     rng_.seed(p_.seed);
   }
-  void measure(double t, const SkeletonFrame<double>& truth, const Eigen::Vector3d& cam,
+  void measure(double t, const SkeletonFrame<double>& truth, const Eigen::Vector3d& pos, double yaw,
                SkeletonFrame<double>& out) noexcept override {
-    inner_.measure(t, truth, cam, out);
+    inner_.measure(t, truth, pos, yaw, out);
     if (u_(rng_) < p_.frame_drop_probability) {
       out.positions.setConstant(std::numeric_limits<double>::quiet_NaN());
       out.valid.reset();

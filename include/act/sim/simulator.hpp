@@ -221,7 +221,7 @@ ClipResult simulate(const ClipReplay& clip, System& system, PerceptionModel& per
     }
     fr.in_frame = p.fov.contains(truth, state.position, state.yaw, gimbal);
     n_in_frame += fr.in_frame ? 1 : 0;
-    perception.measure(t, truth, state.position, measured);
+    perception.measure(t, truth, state.position, state.yaw, measured);
     fr.measured_joints = static_cast<int>(measured.valid.count());
 
     // 3-4. The decision, from the flown state.

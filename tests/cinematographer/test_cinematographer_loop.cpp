@@ -1,0 +1,98 @@
+// The loop on real CMU clips (ACT_MOCAP_DIR): every invariant the paper's planner promises,
+// checked on the flown path (sampled 20 times per frame), for ACT and the Active Track
+// baseline; then the same clip with dropped joints, lost frames and NaN joints runs to the
+// end with every frame's reason counted.
+#include <act/mocap/load.hpp>
+#include <act/mocap/resample.hpp>
+#include <act/sim/systems.hpp>
+#include <act/viewpoint/metrics.hpp>
+
+#include "check.hpp"
+
+namespace sim = act::sim;
+
+namespace {
+bool axis_of(const act::SkeletonFrame<double>& f, Eigen::Vector3d& a) {
+  const auto d = act::viewpoint::compute_view_descriptor(f);
+  if (!d.ok()) return false;
+  a = d.best_view_axis();
+  return true;
+}
+
+void check_invariants(const sim::ClipResult& R, std::size_t frames) {
+  const auto& S = R.summary;
+  std::printf("%-8s %-12s frames %4ld  within30 %5.1f%%  min distance %.3f m  max v %.3f  max a %.3f  replans %ld  "
+              "continuity p %.1e v %.1e a %.1e\n",
+              S.clip.c_str(), S.system.c_str(), S.frames, 100 * S.angles.fraction_within_30(), S.min_distance_m,
+              S.max_speed, S.max_acceleration, S.replans, S.max_continuity_error_position,
+              S.max_continuity_error_velocity, S.max_continuity_error_acceleration);
+  ACT_CHECK(R.frames.size() == frames);
+  ACT_CHECK(S.min_distance_m >= 2.0);  // the safety sphere, on the flown path, against the true subject
+  ACT_CHECK(S.speed_violations == 0);
+  ACT_CHECK(S.acceleration_violations == 0);
+  ACT_CHECK(S.max_speed <= 1.5 * (1 + 1e-9));
+  ACT_CHECK(S.max_acceleration <= 2.5 * (1 + 1e-9));
+  ACT_CHECK(S.max_continuity_error_position <= 1e-9);
+  ACT_CHECK(S.max_continuity_error_velocity <= 1e-9);
+  ACT_CHECK(S.max_continuity_error_acceleration <= 1e-9);
+  ACT_CHECK(S.replans > 0);
+  long counted = 0;
+  for (const auto& [k, v] : S.status_counts) counted += v;
+  ACT_CHECK(counted == S.frames);
+  // The flown path has no jump between samples either (speed bound x sample interval).
+  for (std::size_t i = 1; i < R.path.size(); ++i) {
+    const double dt = R.path[i].t - R.path[i - 1].t;
+    if ((R.path[i].position - R.path[i - 1].position).norm() > 1.5 * dt * (1 + 1e-9) + 1e-12) {
+      ACT_CHECK(!"flown path jumps");
+      break;
+    }
+  }
+}
+}  // namespace
+
+int main() {
+  const auto dir = act::test::data_dir("ACT_MOCAP_DIR");
+  sim::SimParams sp;
+  sp.best_view_axis = &axis_of;
+  sp.substeps = 20;
+  sim::PerfectPerception perfect;
+
+  // A plain walk toward the start point of the drone (35_01) and a stylised 10 s walk (120_11).
+  for (const char* name : {"35_01.amc", "120_11.amc"}) {
+    const sim::ClipReplay clip(act::mocap::resample(act::mocap::load_clip(dir / name), 25.0));
+    sim::ActSystem<> act_sys;
+    check_invariants(sim::simulate<sim::Segment>(clip, act_sys, perfect, sp, name, "act"), clip.size());
+    sim::ActiveTrackSystem at;
+    at.set_first_pose(clip.frame(0));
+    check_invariants(sim::simulate<sim::Segment>(clip, at, perfect, sp, name, "activetrack"), clip.size());
+  }
+
+  // Faulty perception: 20% joints missing, 10% frames lost (all NaN), 5% joints NaN but flagged valid.
+  {
+    const sim::ClipReplay clip(act::mocap::resample(act::mocap::load_clip(dir / "120_11.amc"), 25.0));
+    sim::FaultInjection faults(perfect, {0.2, 0.1, 0.05, 7});
+    sim::ActSystem<> act_sys;
+    const auto R = sim::simulate<sim::Segment>(clip, act_sys, faults, sp, "120_11 faulty", "act");
+    check_invariants(R, clip.size());
+    long lost = 0;
+    for (const auto& f : R.frames) lost += f.measured_joints == 0 ? 1 : 0;
+    std::printf("faults: %ld frames lost, %ld joints dropped, %ld joints poisoned; statuses:", faults.frames_dropped(),
+                faults.joints_dropped(), faults.joints_poisoned());
+    for (const auto& [k, v] : R.summary.status_counts) std::printf(" %s=%ld", k.c_str(), v);
+    std::printf("\n");
+    ACT_CHECK(faults.frames_dropped() > 10 && faults.joints_poisoned() > 10);
+    ACT_CHECK(lost == faults.frames_dropped());
+    for (const auto& f : R.frames) {
+      if (!f.position.allFinite() || !std::isfinite(f.gimbal_pitch)) {
+        ACT_CHECK(!"NaN reached the drone or the gimbal");
+        break;
+      }
+    }
+    // The Active Track baseline survives the same input.
+    sim::FaultInjection faults2(perfect, {0.2, 0.1, 0.05, 7});
+    sim::ActiveTrackSystem at;
+    at.set_first_pose(clip.frame(0));
+    check_invariants(sim::simulate<sim::Segment>(clip, at, faults2, sp, "120_11 faulty", "activetrack"), clip.size());
+  }
+  return act::test::finish();
+}
