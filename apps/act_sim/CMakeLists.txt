@@ -1,12 +1,5 @@
 # act_sim: the MoCap flight simulator (ACT vs the Active Track baseline on CMU clips).
 find_package(CLI11 CONFIG QUIET)
-# Needs the mocap, refinement, viewpoint and planning components (built on their own branches).
-foreach(_h mocap/load.hpp refinement/polynomial_refiner.hpp viewpoint/viewpoint_selector.hpp planning/replanner.hpp)
-  if(NOT EXISTS ${PROJECT_SOURCE_DIR}/include/act/${_h})
-    message(STATUS "act: act_sim needs include/act/${_h}; skipped")
-    return()
-  endif()
-endforeach()
 if(NOT CLI11_FOUND OR NOT TARGET act::perception)
   message(STATUS "act: act_sim needs CLI11 and OpenCV (act::perception); skipped")
   return()

@@ -1,0 +1,2 @@
+add_executable(bench_cinematographer bench_cinematographer.cpp)
+target_link_libraries(bench_cinematographer PRIVATE benchmark::benchmark act::core act_warnings)
