@@ -69,6 +69,7 @@ struct Options {
   // Simulation
   double start_distance = 4, start_height = 1.5, start_bearing_deg = 0, lag = 0, fov_deg = 94;
   int substeps = 10;
+  bool gimbal_pan = false;
   std::string perception = "perfect";
   double drop_joints = 0, drop_frames = 0, poison_joints = 0;
   double stereo_mount_pitch_deg = -15;
@@ -220,7 +221,7 @@ void render_video(const ClipRun& run, const act::sim::ClipReplay& clip, const st
                         ? (std::to_string(static_cast<int>(std::lround(f.angle_to_best_view_deg))) + " deg").c_str()
                         : "n/a");
       act::render::Overlay ov{system_label(systems[s]) + "   " + run.name, l2, f.status};
-      R.render(clip.frame(k), {f.position, f.yaw, f.gimbal_pitch}, ov, views[s]);
+      R.render(clip.frame(k), {f.position, f.camera_yaw, f.gimbal_pitch}, ov, views[s]);
     }
     act::render::compose_side_by_side(views, both);
     if (!w) w = std::make_unique<act::render::FootageWriter>(dir / "footage.avi", o.rate, both.size());
@@ -285,6 +286,9 @@ int main(int argc, char** argv) {
   app.add_option("--lag", o.lag, "First-order tracking lag of the autopilot (s); 0 = ideal tracking.")->capture_default_str()->group(g_sim);
   app.add_option("--substeps", o.substeps, "Flown-path samples per frame (limit and clearance checks, path CSV).")
       ->capture_default_str()->group(g_sim);
+  app.add_flag("--gimbal-pan", o.gimbal_pan, "3-axis gimbal: the camera pans to centre the subject (the Zenmuse X3 can); "
+                                             "default: it looks along the drone's body yaw and only pitches.")
+      ->group(g_sim);
   app.add_option("--fov", o.fov_deg, "Horizontal field of view (deg) of the filming camera (Zenmuse X3: 94), 16:9.")
       ->capture_default_str()->group(g_sim);
   app.add_option("--perception", o.perception, "Perception model: perfect (the truth, the paper's Sec. VI.B) or stereo "
@@ -383,6 +387,7 @@ int main(int argc, char** argv) {
     sp.tracking.lag_s = o.lag;
     sp.fov.horizontal_deg = o.fov_deg;
     sp.substeps = o.substeps;
+    sp.gimbal_pan = o.gimbal_pan;
     sp.vmax = o.vmax;
     sp.amax = o.amax;
     sp.best_view_axis = &best_view_axis;

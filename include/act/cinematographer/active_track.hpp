@@ -75,6 +75,7 @@ struct ActiveTrackOutput {
   Eigen::Matrix<Scalar, 3, 1> target = Eigen::Matrix<Scalar, 3, 1>::Zero();
   Scalar target_yaw = 0;
   Scalar gimbal_pitch = 0;
+  Scalar gimbal_yaw = 0;  ///< pan centring the subject (3-axis gimbal), rad ENU
   int retries = 0;
   bool has_segment() const noexcept { return status == ActiveTrackStatus::following; }
 };
@@ -103,6 +104,7 @@ class ActiveTrack {
     have_last_ = true;
     last_t_ = -std::numeric_limits<Scalar>::infinity();
     gimbal_ = gimbal_pitch;
+    pan_ = drone.yaw;
   }
 
   Scalar distance() const noexcept { return distance_; }
@@ -113,6 +115,7 @@ class ActiveTrack {
     out.status = ActiveTrackStatus::no_subject;
     out.retries = 0;
     out.gimbal_pitch = gimbal_;
+    out.gimbal_yaw = std::isfinite(pan_) ? pan_ : drone.yaw;
     if (!std::isfinite(t) || !drone.all_finite()) {
       out.status = ActiveTrackStatus::invalid_input;
       return;
@@ -178,15 +181,17 @@ class ActiveTrack {
       Scalar yaw = 0, pitch = 0;
       frames::yaw_pitch_from_direction<Scalar>(look, yaw, pitch);
       gimbal_ = std::clamp(pitch, p_.gimbal_min_pitch, p_.gimbal_max_pitch);
+      pan_ = yaw;
     }
     out.gimbal_pitch = gimbal_;
+    out.gimbal_yaw = pan_;
   }
 
  private:
   ActiveTrackParams<Scalar> p_;
   planning::Replanner<Scalar> planner_;
   planning::ReplanOutput<Scalar> plan_;
-  Scalar distance_ = 0, height_ = 0, bearing_ = 0, gimbal_ = 0;
+  Scalar distance_ = 0, height_ = 0, bearing_ = 0, gimbal_ = 0, pan_ = 0;
   Vec3 last_centre_ = Vec3::Zero(), velocity_ = Vec3::Zero();
   Scalar last_t_ = 0;
   bool have_last_ = false;

@@ -38,8 +38,10 @@
 #include <act/refinement/polynomial_refiner.hpp>
 #include <act/viewpoint/viewpoint_selector.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <string_view>
 
 namespace act::cinematographer {
@@ -124,6 +126,10 @@ struct CinematographerOutput {
   planning::MinSnapSegment<Scalar> segment;  ///< valid when has_segment(status); starts at t
   int retries = 0;                          ///< planner stretches (Sec. IV.B)
   Scalar gimbal_pitch = 0;                  ///< rad, up positive, to hold until the next frame
+  /// rad, ENU: the pan (world yaw of the optical axis) that centres the predicted subject, for
+  /// a 3-axis gimbal (the paper's Zenmuse X3 pans); a pitch-only gimbal ignores it and films
+  /// along the body yaw of the segment.
+  Scalar gimbal_yaw = 0;
   viewpoint::Viewpoint<Scalar> viewpoint;   ///< the viewpoint aimed at (valid when replan_tried or held)
   int refined_joints = 0;                   ///< valid joints after refinement
   int model_joints = 0;                     ///< of those, taken from the model (outlier, missing, NaN)
@@ -151,6 +157,7 @@ class Cinematographer {
     refiner_.reset();
     selector_.reset();
     gimbal_ = gimbal_pitch;
+    pan_ = std::numeric_limits<Scalar>::quiet_NaN();
   }
 
   /// One frame. `t` the measurement time (s, increasing), `measured` the 3D skeleton in W
@@ -161,6 +168,7 @@ class Cinematographer {
     out.replan_tried = false;
     out.retries = 0;
     out.gimbal_pitch = gimbal_;
+    out.gimbal_yaw = std::isfinite(pan_) ? pan_ : drone.yaw;
     out.refined_joints = 0;
     out.model_joints = 0;
     if (!drone.all_finite()) {
@@ -276,8 +284,10 @@ class Cinematographer {
     if (d.allFinite() && d.norm() > Scalar(1e-6)) {
       frames::yaw_pitch_from_direction<Scalar>(d, yaw, pitch);
       gimbal_ = std::clamp(pitch, p_.gimbal_min_pitch, p_.gimbal_max_pitch);
+      pan_ = yaw;
     }
     out.gimbal_pitch = gimbal_;
+    if (std::isfinite(pan_)) out.gimbal_yaw = pan_;
   }
 
   Params p_;
@@ -287,6 +297,7 @@ class Cinematographer {
   planning::ReplanOutput<Scalar> plan_;
   Frame refined_, predicted_, velocity_;
   Scalar gimbal_ = 0;
+  Scalar pan_ = std::numeric_limits<Scalar>::quiet_NaN();  ///< last pan command; NaN: none yet
 };
 
 }  // namespace act::cinematographer

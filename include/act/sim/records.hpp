@@ -25,6 +25,7 @@ struct FrameRecord {
   Eigen::Vector3d jerk = Eigen::Vector3d::Zero();
   double yaw = 0;             ///< rad (ENU, continuous)
   double gimbal_pitch = 0;    ///< rad (up positive) the frame was captured with
+  double camera_yaw = 0;      ///< rad, the optical axis' yaw: the body yaw, or the gimbal pan (SimParams::gimbal_pan)
   Eigen::Vector3d subject_centre = Eigen::Vector3d::Constant(kNaN);  ///< truth, mean of the valid joints
   double angle_to_best_view_deg = kNaN;  ///< Fig. 11 quality; NaN when the true pose has no best view
   double projected_spread = kNaN;        ///< spread of the true pose in the image (see docs/sim.md)

@@ -50,6 +50,7 @@ template <typename Plan>
 struct SystemCommand {
   const Plan* plan = nullptr;  ///< new segment starting now; nullptr: keep flying the current one
   double gimbal_pitch = 0;     ///< rad, up positive, held until the next frame
+  double gimbal_yaw = kNaN;    ///< rad, ENU pan of a 3-axis gimbal (used with SimParams::gimbal_pan)
   std::string_view status;     ///< the system's status code (to_string of its enum)
   int retries = 0;
   Eigen::Vector3d target = Eigen::Vector3d::Constant(kNaN);
@@ -74,6 +75,9 @@ struct SimParams {
   TrackingModel tracking;
   FieldOfView fov;
   int substeps = 10;  ///< path samples per frame interval (limit and clearance checks, CSV)
+  /// false (default): the camera looks along the drone's body yaw, the gimbal only pitches;
+  /// true: a 3-axis gimbal also pans to the systems' gimbal_yaw command (held between frames).
+  bool gimbal_pan = false;
   double vmax = 1.5;  ///< m/s, for counting violations (the planner's limit, Sec. IV.B)
   double amax = 2.5;  ///< m/s^2
   double limit_tolerance = 1e-6;  ///< relative slack of the violation count (float round-off)
@@ -132,6 +136,7 @@ ClipResult simulate(const ClipReplay& clip, System& system, PerceptionModel& per
   perception.reset();
   double gimbal = 0;
   DroneState state = initial_state(clip.frame(0), p.initial, gimbal);
+  double pan = state.yaw;
   system.reset(state, gimbal);
 
   // The segment being flown and when it started; before the first re-plan the drone hovers.
@@ -194,6 +199,7 @@ ClipResult simulate(const ClipReplay& clip, System& system, PerceptionModel& per
     fr.jerk = state.jerk;
     fr.yaw = state.yaw;
     fr.gimbal_pitch = gimbal;
+    fr.camera_yaw = p.gimbal_pan ? pan : state.yaw;
     Eigen::Vector3d c;
     if (centroid(truth, c)) {
       fr.subject_centre = c;
@@ -212,14 +218,14 @@ ClipResult simulate(const ClipReplay& clip, System& system, PerceptionModel& per
         if (std::isfinite(fr.angle_to_best_view_deg)) angles.push_back(fr.angle_to_best_view_deg);
       }
       if (p.projected_spread != nullptr) {
-        fr.projected_spread = p.projected_spread(truth, state.position, state.yaw, gimbal);
+        fr.projected_spread = p.projected_spread(truth, state.position, fr.camera_yaw, gimbal);
         if (std::isfinite(fr.projected_spread)) {
           sum_spread += fr.projected_spread;
           ++n_spread;
         }
       }
     }
-    fr.in_frame = p.fov.contains(truth, state.position, state.yaw, gimbal);
+    fr.in_frame = p.fov.contains(truth, state.position, fr.camera_yaw, gimbal);
     n_in_frame += fr.in_frame ? 1 : 0;
     perception.measure(t, truth, state.position, state.yaw, measured);
     fr.measured_joints = static_cast<int>(measured.valid.count());
@@ -231,6 +237,7 @@ ClipResult simulate(const ClipReplay& clip, System& system, PerceptionModel& per
     fr.target = cmd.target;
     ++S.status_counts[fr.status];
     gimbal = cmd.gimbal_pitch;
+    if (std::isfinite(cmd.gimbal_yaw)) pan = cmd.gimbal_yaw;
     if (cmd.plan != nullptr) {
       plan = *cmd.plan;
       have_plan = true;

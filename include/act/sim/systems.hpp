@@ -73,6 +73,7 @@ class ActSystem {
     core_.update(t, measured, to_planning(now), out_);
     SystemCommand<Segment> c;
     c.gimbal_pitch = out_.gimbal_pitch;
+    c.gimbal_yaw = out_.gimbal_yaw;
     c.retries = out_.retries;
     using S = cinematographer::CinematographerStatus;
     status_ = std::string(cinematographer::to_string(out_.status));
@@ -108,6 +109,7 @@ class ActiveTrackSystem {
     core_.update(t, measured, to_planning(now), out_);
     SystemCommand<Segment> c;
     c.gimbal_pitch = out_.gimbal_pitch;
+    c.gimbal_yaw = out_.gimbal_yaw;
     c.retries = out_.retries;
     status_ = std::string(cinematographer::to_string(out_.status));
     if (out_.status == cinematographer::ActiveTrackStatus::plan_rejected)
