@@ -2,7 +2,7 @@
 # The paper's camera-planning evaluation (Sec. VI.B, Fig. 11 and 12) on the shared CMU clips:
 # ACT vs the Active Track baseline, slow and fast sets, then the figures copied into docs/.
 #   scripts/evaluate.sh [BUILD_DIR]      (default build/; needs ACT_MOCAP_DIR or ../shared/mocap/cmu)
-# Writes build/eval/{paper,stereo,side}/ (CSVs, JSON, plots) and docs/images/results-*.png.
+# Writes build/eval/{paper,stereo,side,pan,noretreat,135_06}/ (CSVs, JSON, plots) and docs/images/results-*.png.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
@@ -19,8 +19,15 @@ mkdir -p docs/images "$out"
 # 3. Start beside the subject (90 deg from its front) instead of in front: the runs no
 #    longer run into the drone.
 "$sim" --set slow --set fast --out "$out/side" --start-bearing 90 -q | tee "$out/side.txt"
-# 4. Footage and top view of the tai chi stand-in (135_06, the paper's Fig. 12 / 13 clip).
-"$sim" --clip 135_06 --video --out "$out/135_06" -q | tee "$out/135_06.txt"
+# 4. A 3-axis gimbal that pans to the subject (the angle metric is unchanged: it depends on
+#    the camera position only; "in frame" is what changes).
+"$sim" --set slow --set fast --out "$out/pan" --gimbal-pan -q --no-plots | tee "$out/pan.txt"
+# 5. The paper's literal "do not move the camera" when a segment is rejected (no retreat).
+"$sim" --set slow --set fast --out "$out/noretreat" --retreat false -q --no-plots | tee "$out/noretreat.txt"
+# 6. Stereo perception with the planner's fallbacks (free end, then brake) after the retreat.
+"$sim" --set slow --set fast --out "$out/stereo_fb" --perception stereo --fallback both -q --no-plots | tee "$out/stereo_fb.txt"
+# 7. Footage and top view of the tai chi stand-in (135_06, the paper's Fig. 12 / 13 clip).
+"$sim" --clip 135_06 --video --gimbal-pan --out "$out/135_06" -q | tee "$out/135_06.txt"
 
 cp "$out/paper/fig11.png" docs/images/results-fig11.png
 cp "$out/stereo/fig11.png" docs/images/results-fig11-stereo.png

@@ -8,7 +8,19 @@ if (!exists("every_n")) every_n = 25
 set terminal pngcairo size 1100, 540 enhanced font "Sans,11"
 set output out
 set datafile separator ","
-set multiplot layout 1, 2 title sprintf("Camera paths around the subject, top view: %s", name)
+# One square frame for both panels, around both paths (same scale, comparable).
+stats act every ::1 using 2:3 nooutput prefix "A"
+stats at every ::1 using 2:3 nooutput prefix "B"
+stats act every ::1 using 14:15 nooutput prefix "S"
+xlo = A_min_x < B_min_x ? A_min_x : B_min_x; xlo = xlo < S_min_x ? xlo : S_min_x
+xhi = A_max_x > B_max_x ? A_max_x : B_max_x; xhi = xhi > S_max_x ? xhi : S_max_x
+ylo = A_min_y < B_min_y ? A_min_y : B_min_y; ylo = ylo < S_min_y ? ylo : S_min_y
+yhi = A_max_y > B_max_y ? A_max_y : B_max_y; yhi = yhi > S_max_y ? yhi : S_max_y
+half = 0.5 * ((xhi - xlo) > (yhi - ylo) ? (xhi - xlo) : (yhi - ylo)) + 0.5
+xc = 0.5 * (xlo + xhi); yc = 0.5 * (ylo + yhi)
+set xrange [xc - half : xc + half]
+set yrange [yc - half : yc + half]
+set multiplot layout 1, 2 title sprintf("Camera paths around the subject, top view: %s", name) noenhanced
 set size ratio -1
 set xlabel "x east (m)"
 set ylabel "y north (m)"

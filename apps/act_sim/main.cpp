@@ -76,7 +76,6 @@ struct Options {
   act::sim::StereoNoiseParams stereo{};
   unsigned long seed = 1;
   int video_width = 640;
-  double still_at = 0.6;
 };
 
 fs::path resolve_clip(const std::string& arg) {
@@ -211,7 +210,10 @@ void render_video(const ClipRun& run, const act::sim::ClipReplay& clip, const st
   std::vector<cv::Mat> views(systems.size());
   cv::Mat both;
   std::unique_ptr<act::render::FootageWriter> w;
-  const std::size_t still = static_cast<std::size_t>(o.still_at * double(clip.size() - 1));
+  // still.png: the frames at 1/4, 1/2 and 3/4 of the clip, stacked (one fixed choice, not the best frames).
+  std::vector<std::size_t> stills;
+  for (double f : {0.25, 0.5, 0.75}) stills.push_back(static_cast<std::size_t>(f * double(clip.size() - 1)));
+  std::vector<cv::Mat> still_rows;
   for (std::size_t k = 0; k < clip.size(); ++k) {
     for (std::size_t s = 0; s < systems.size(); ++s) {
       const auto& f = run.by_system.at(systems[s]).frames[k];
@@ -226,7 +228,12 @@ void render_video(const ClipRun& run, const act::sim::ClipReplay& clip, const st
     act::render::compose_side_by_side(views, both);
     if (!w) w = std::make_unique<act::render::FootageWriter>(dir / "footage.avi", o.rate, both.size());
     w->write(both);
-    if (k == still) cv::imwrite((dir / "still.png").string(), both);
+    if (std::find(stills.begin(), stills.end(), k) != stills.end()) still_rows.push_back(both.clone());
+  }
+  if (!still_rows.empty()) {
+    cv::Mat stacked;
+    cv::vconcat(still_rows, stacked);
+    cv::imwrite((dir / "still.png").string(), stacked);
   }
 }
 
@@ -267,11 +274,10 @@ int main(int argc, char** argv) {
   const char* g_out = "Output";
   app.add_option("--systems", o.systems, "Comma-separated systems to compare: act, activetrack.")->capture_default_str()->group(g_out);
   app.add_option("--out", o.out, "Output directory (created).")->capture_default_str()->group(g_out);
-  app.add_flag("--video", o.video, "Render footage.avi (MJPG) per clip: each system's camera side by side, and still.png.")
+  app.add_flag("--video", o.video, "Render footage.avi (MJPG) per clip: each system's camera side by side, and still.png "
+                                   "(the frames at 1/4, 1/2 and 3/4 of the clip).")
       ->group(g_out);
   app.add_option("--video-width", o.video_width, "Width in px of each camera view in the video.")->capture_default_str()->group(g_out);
-  app.add_option("--still-at", o.still_at, "Where in the clip (fraction of its length) still.png is taken.")
-      ->capture_default_str()->group(g_out);
   app.add_flag("!--no-plots", o.plots, "Do not run gnuplot (the data files are still written).")->group(g_out);
   app.add_flag("-q,--quiet", o.quiet, "No progress bar.")->group(g_out);
 

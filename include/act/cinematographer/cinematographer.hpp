@@ -88,6 +88,7 @@ enum class CinematographerStatus : std::uint8_t {
   held_view,           ///< view skipped (gate / degenerate pose), re-planned to the held direction
   retreat,             ///< the segment to the viewpoint was rejected (plan_status says why);
                        ///< re-planned to the current bearing at the viewpoint's radius
+  fallback,            ///< viewpoint and retreat rejected; the planner's fallback segment (plan_status)
   plan_rejected,       ///< no segment (see plan_status): keep flying the current one
   view_skipped,        ///< held view and replan_held_views == false: keep flying the current one
   no_subject,          ///< too few joints after refinement and no model: keep flying, gimbal held
@@ -100,6 +101,7 @@ constexpr std::string_view to_string(CinematographerStatus s) noexcept {
     case CinematographerStatus::new_view: return "new_view";
     case CinematographerStatus::held_view: return "held_view";
     case CinematographerStatus::retreat: return "retreat";
+    case CinematographerStatus::fallback: return "fallback";
     case CinematographerStatus::plan_rejected: return "plan_rejected";
     case CinematographerStatus::view_skipped: return "view_skipped";
     case CinematographerStatus::no_subject: return "no_subject";
@@ -111,7 +113,7 @@ constexpr std::string_view to_string(CinematographerStatus s) noexcept {
 
 constexpr bool has_segment(CinematographerStatus s) noexcept {
   return s == CinematographerStatus::new_view || s == CinematographerStatus::held_view ||
-         s == CinematographerStatus::retreat;
+         s == CinematographerStatus::retreat || s == CinematographerStatus::fallback;
 }
 
 template <typename Scalar = double>
@@ -148,7 +150,11 @@ class Cinematographer {
   using Output = CinematographerOutput<Scalar>;
 
   explicit Cinematographer(const Params& p = {})
-      : p_((p.validate(), p)), refiner_(p.refinement), selector_(p.viewpoint), planner_(p.planning) {}
+      : p_((p.validate(), p)),
+        refiner_(p.refinement),
+        selector_(p.viewpoint),
+        planner_(without_fallback(p.planning)),
+        fallback_planner_(p.planning) {}
 
   const Params& params() const noexcept { return p_; }
 
@@ -261,6 +267,22 @@ class Cinematographer {
         }
       }
     }
+    // 4c. The planner's own fallback (free end, or a braking segment), last: a stop in front
+    // of an approaching subject is certified only for the segment's duration.
+    if (p_.planning.fallback != planning::Fallback::none) {
+      in.target_position = out.viewpoint.position;
+      in.target_yaw = out.viewpoint.yaw;
+      const planning::PlanStatus fs = fallback_planner_.update(in, plan_);
+      if (planning::has_segment(fs)) {
+        out.plan_status = fs;
+        out.target = plan_.segment.position(plan_.segment.duration());
+        out.retries = plan_.retries;
+        out.segment = plan_.segment;
+        out.status = CinematographerStatus::fallback;
+        aim_gimbal(out.segment.position(dt), centre_next, out);
+        return;
+      }
+    }
     out.status = CinematographerStatus::plan_rejected;
     aim_gimbal(drone.position + drone.velocity * dt, centre_next, out);
   }
@@ -278,6 +300,11 @@ class Cinematographer {
   const planning::Replanner<Scalar>& planner() const noexcept { return planner_; }
 
  private:
+  static planning::ReplanParameters<Scalar> without_fallback(planning::ReplanParameters<Scalar> p) noexcept {
+    p.fallback = planning::Fallback::none;
+    return p;
+  }
+
   void aim_gimbal(const Vec3& camera, const Vec3& centre, Output& out) noexcept {
     Scalar yaw = 0, pitch = 0;
     const Vec3 d = centre - camera;
@@ -293,7 +320,8 @@ class Cinematographer {
   Params p_;
   Refiner refiner_;
   viewpoint::ViewpointSelector<Scalar> selector_;
-  planning::Replanner<Scalar> planner_;
+  planning::Replanner<Scalar> planner_;           ///< the user's planning parameters without the fallback
+  planning::Replanner<Scalar> fallback_planner_;  ///< with it: tried after the retreat
   planning::ReplanOutput<Scalar> plan_;
   Frame refined_, predicted_, velocity_;
   Scalar gimbal_ = 0;

@@ -79,7 +79,7 @@ class ActSystem {
     status_ = std::string(cinematographer::to_string(out_.status));
     if (out_.status == S::held_view || out_.status == S::view_skipped)
       status_ += "(" + std::string(detail::view_reason(out_.view_status)) + ")";
-    if (out_.status == S::plan_rejected || out_.status == S::retreat)
+    if (out_.status == S::plan_rejected || out_.status == S::retreat || out_.status == S::fallback)
       status_ += "(" + std::string(planning::to_string(out_.plan_status)) + ")";
     if (out_.has_segment() && out_.plan_status == planning::PlanStatus::ok_after_stretch) status_ += "(stretched)";
     c.status = status_;
