@@ -14,3 +14,11 @@ file(READ ${CMAKE_CURRENT_SOURCE_DIR}/fig12.gp ACT_FIG12_GP)
 configure_file(${CMAKE_CURRENT_SOURCE_DIR}/plot_scripts.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/plot_scripts.hpp @ONLY)
 target_include_directories(act_sim PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS fig11.gp fig12.gp)
+
+# The README's first run, shortened: one CMU clip, both systems, plots and video.
+if(ACT_BUILD_TESTS AND ACT_MOCAP_DIR)
+  add_test(NAME act_sim_smoke
+    COMMAND ${CMAKE_COMMAND} -DSIM=$<TARGET_FILE:act_sim> -DCLIP=${ACT_MOCAP_DIR}/02_01.amc
+            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/smoke -P ${CMAKE_CURRENT_SOURCE_DIR}/smoke_test.cmake)
+  set_tests_properties(act_sim_smoke PROPERTIES LABELS "mocap;app" TIMEOUT 300)
+endif()
