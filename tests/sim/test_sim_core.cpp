@@ -162,8 +162,9 @@ int main() {
   }
   ACT_CHECK_NEAR(R.summary.min_distance_m, dmin, 1e-12);
 
-  // Lag: a first-order lag behind a 1 m/s line started at rest: after t >> tau the speed is 1 m/s
-  // and the drone trails by v * tau.
+  // Lag: the autopilot's acceleration lags its command (tau = 0.1 s) around a feedback
+  // tracker. Behind a 1 m/s line started at rest it converges to 1 m/s with no steady-state
+  // position error (the tracker has position feedback); p, v, a are continuous throughout.
   sys.speed = 1.0;
   sp.tracking.lag_s = 0.1;
   struct Once {  // one plan at t = 0, then keep flying it
@@ -182,11 +183,21 @@ int main() {
       return c;
     }
   } once;
-  auto R3 = sim::simulate<LinePlan>(clip, once, perfect, sp, "walk", "lag");
+  act::SkeletonSequence<double> long_seq;
+  for (int k = 0; k < 200; ++k) long_seq.push_back(k / rate, person(0));
+  const sim::ClipReplay long_clip(long_seq);
+  auto R3 = sim::simulate<LinePlan>(long_clip, once, perfect, sp, "static", "lag");
   const auto& last = R3.frames.back();
-  ACT_CHECK_NEAR(last.velocity.y(), 1.0, 1e-6);
-  ACT_CHECK_NEAR(last.position.y() - R3.frames[0].position.y(), last.t - 0.1 * (1 - std::exp(-last.t / 0.1)), 1e-6);
-  ACT_CHECK_NEAR(R3.frames[1].velocity.y(), 1 - std::exp(-(1 / rate) / 0.1), 1e-6);  // v(t) = 1 - e^{-t/tau}
+  ACT_CHECK_NEAR(last.velocity.y(), 1.0, 2e-3);
+  ACT_CHECK_NEAR(last.position.y() - R3.frames[0].position.y(), last.t, 0.02);
+  ACT_CHECK(R3.frames[1].velocity.y() > 0 && R3.frames[1].velocity.y() < 0.1);  // lags the step
+  double max_dv = 0, max_da = 0;
+  for (std::size_t i = 1; i < R3.path.size(); ++i) {
+    max_dv = std::max(max_dv, (R3.path[i].velocity - R3.path[i - 1].velocity).norm());
+    max_da = std::max(max_da, (R3.path[i].acceleration - R3.path[i - 1].acceleration).norm());
+  }
+  ACT_CHECK(max_dv < 0.05 && max_da < 1.0);  // no jumps between samples 10 ms apart
+  sp.tracking.lag_s = 0;
 
   // ---- writers ----------------------------------------------------------------------
   const auto dir = std::filesystem::temp_directory_path() / "act_test_sim_core";
