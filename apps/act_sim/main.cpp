@@ -70,6 +70,7 @@ struct Options {
   double start_distance = 4, start_height = 1.5, start_bearing_deg = 0, lag = 0, fov_deg = 94;
   int substeps = 10;
   bool gimbal_pan = false;
+  bool replan_from_reference = false;
   std::string perception = "perfect";
   double drop_joints = 0, drop_frames = 0, poison_joints = 0;
   double stereo_mount_pitch_deg = -15;
@@ -290,6 +291,9 @@ int main(int argc, char** argv) {
   app.add_option("--start-bearing", o.start_bearing_deg, "Initial bearing (deg, CCW) of the drone from the subject's front.")
       ->capture_default_str()->group(g_sim);
   app.add_option("--lag", o.lag, "First-order tracking lag of the autopilot (s); 0 = ideal tracking.")->capture_default_str()->group(g_sim);
+  app.add_flag("--replan-from-reference", o.replan_from_reference,
+               "With --lag: re-plan from the reference being tracked instead of the flown state.")
+      ->group(g_sim);
   app.add_option("--substeps", o.substeps, "Flown-path samples per frame (limit and clearance checks, path CSV).")
       ->capture_default_str()->group(g_sim);
   app.add_flag("--gimbal-pan", o.gimbal_pan, "3-axis gimbal: the camera pans to centre the subject (the Zenmuse X3 can); "
@@ -394,6 +398,7 @@ int main(int argc, char** argv) {
     sp.fov.horizontal_deg = o.fov_deg;
     sp.substeps = o.substeps;
     sp.gimbal_pan = o.gimbal_pan;
+    sp.replan_from_reference = o.replan_from_reference;
     sp.vmax = o.vmax;
     sp.amax = o.amax;
     sp.best_view_axis = &best_view_axis;

@@ -78,6 +78,11 @@ struct SimParams {
   /// false (default): the camera looks along the drone's body yaw, the gimbal only pitches;
   /// true: a 3-axis gimbal also pans to the systems' gimbal_yaw command (held between frames).
   bool gimbal_pan = false;
+  /// With a tracking lag: true = the system re-plans from the reference it was tracking (the
+  /// usual practice: the commanded trajectory stays smooth) instead of the flown state.
+  /// Re-planning from a lagging flown state every frame compounds the lag: from rest, each
+  /// new segment starts where the drone barely began to accelerate (docs/sim.md).
+  bool replan_from_reference = false;
   double vmax = 1.5;  ///< m/s, for counting violations (the planner's limit, Sec. IV.B)
   double amax = 2.5;  ///< m/s^2
   double limit_tolerance = 1e-6;  ///< relative slack of the violation count (float round-off)
@@ -231,7 +236,9 @@ ClipResult simulate(const ClipReplay& clip, System& system, PerceptionModel& per
     fr.measured_joints = static_cast<int>(measured.valid.count());
 
     // 3-4. The decision, from the flown state.
-    const SystemCommand<Plan> cmd = system.step(t, measured, state);
+    DroneState start = state;
+    if (p.replan_from_reference && p.tracking.lag_s > 0) reference(t, start);
+    const SystemCommand<Plan> cmd = system.step(t, measured, start);
     fr.status = std::string(cmd.status);
     fr.retries = cmd.retries;
     fr.target = cmd.target;
@@ -246,10 +253,10 @@ ClipResult simulate(const ClipReplay& clip, System& system, PerceptionModel& per
       ++S.replans;
       DroneState s0;
       Traits::sample(plan, 0.0, s0);
-      S.max_continuity_error_position = std::max(S.max_continuity_error_position, (s0.position - state.position).norm());
-      S.max_continuity_error_velocity = std::max(S.max_continuity_error_velocity, (s0.velocity - state.velocity).norm());
+      S.max_continuity_error_position = std::max(S.max_continuity_error_position, (s0.position - start.position).norm());
+      S.max_continuity_error_velocity = std::max(S.max_continuity_error_velocity, (s0.velocity - start.velocity).norm());
       S.max_continuity_error_acceleration =
-          std::max(S.max_continuity_error_acceleration, (s0.acceleration - state.acceleration).norm());
+          std::max(S.max_continuity_error_acceleration, (s0.acceleration - start.acceleration).norm());
     }
     R.frames.push_back(fr);
 
