@@ -10,7 +10,12 @@
 #include <cstdlib>
 #include <new>
 
-// Counts every allocation, to check the per-frame paths do none.
+// Counts every allocation, to check the per-frame paths do none. The replaced operator
+// delete frees with std::free what the replaced operator new took with std::malloc; GCC's
+// -Wmismatched-new-delete cannot see the pair after inlining and warns: silenced here only.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
 static std::atomic<long> g_allocations{0};
 void* operator new(std::size_t n) {
   ++g_allocations;
