@@ -1,0 +1,2 @@
+act_add_test(NAME test_cinematographer SOURCES test_cinematographer.cpp)
+act_add_test(NAME test_cinematographer_loop SOURCES test_cinematographer_loop.cpp MOCAP)
