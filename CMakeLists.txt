@@ -79,6 +79,18 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/actConfig.cmake ${CMAKE_CURRENT_BINARY
   DESTINATION ${ACT_CMAKE_DIR})
 install(FILES LICENSE README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
+# act_add_module_subdirectories(): add_subdirectory() for each child folder that has a
+# CMakeLists.txt (apps/, bench/, examples/: one folder per app or module).
+function(act_add_module_subdirectories)
+  file(GLOB children LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
+  list(SORT children)
+  foreach(child IN LISTS children)
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${child}/CMakeLists.txt)
+      add_subdirectory(${child})
+    endif()
+  endforeach()
+endfunction()
+
 # ---- warnings for everything built here ---------------------------------
 add_library(act_warnings INTERFACE)
 target_compile_options(act_warnings INTERFACE -Wall -Wextra -Wpedantic)

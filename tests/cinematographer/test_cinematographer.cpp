@@ -6,24 +6,8 @@
 
 #include "check.hpp"
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
-// Counts every allocation, to check the per-frame paths do none. The replaced operator
-// delete frees with std::free what the replaced operator new took with std::malloc; GCC's
-// -Wmismatched-new-delete cannot see the pair after inlining and warns: silenced here only.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#endif
-static std::atomic<long> g_allocations{0};
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+// Counts every allocation, to check the per-frame paths do none.
+#include "alloc_counter.hpp"
 
 using act::Joint;
 using act::SkeletonFrame;
@@ -205,14 +189,14 @@ int main() {
     at.reset(drone, t_pose(0, 0), -0.3);
     cin::CinematographerOutput<double> out;
     cin::ActiveTrackOutput<double> aout;
-    const long before = g_allocations.load();
+    const long before = act::test::allocations();
     for (int k = 0; k < 200; ++k) {
       const auto P = t_pose(0.01 * k, 0.005 * k);
       c.update(k / 25.0, P, drone, out);
       if (out.has_segment()) drone = out.segment.state(1 / 25.0);
       at.update(k / 25.0, P, drone, aout);
     }
-    const long during = g_allocations.load() - before;  // read before ACT_CHECK builds its message
+    const long during = act::test::allocations() - before;  // read before ACT_CHECK builds its message
     ACT_CHECK(during == 0);
   }
   return act::test::finish();

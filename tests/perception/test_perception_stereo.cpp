@@ -18,20 +18,10 @@
 #include <new>
 #include <vector>
 
-// (GCC cannot see that the replaced operator new below is malloc-based.)
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+// Counts operator new calls, to check that a warm pipeline frame allocates nothing.
+#include "alloc_counter.hpp"
 #include "check.hpp"
 #include "scene.hpp"
-
-// Counts operator new calls, to check that a warm pipeline frame allocates nothing.
-static std::atomic<long> g_news{0};
-void* operator new(std::size_t n) {
-  ++g_news;
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 using namespace act;
 using namespace act::perception;
@@ -402,10 +392,10 @@ void test_pipeline() {
   // Warm frames allocate nothing (operator new) and keep their buffers.
   ACT_CHECK(pipe.process(pr.left, pr.right, T_WB, res) == FrameStatus::Ok);
   const void* grey = pipe.grey_left().data;
-  const long before = g_news.load();
+  const long before = act::test::allocations();
   bool all_ok = true;  // (checked after counting: a check builds a std::string)
   for (int i = 0; i < 3; ++i) all_ok = all_ok && pipe.process(pr.left, pr.right, T_WB, res) == FrameStatus::Ok;
-  const long frame_news = g_news.load() - before;
+  const long frame_news = act::test::allocations() - before;
   // cv::StereoSGBM::compute itself allocates small work objects on every call (OpenCV's
   // internals); count those on crops of the same sizes: the rest must be zero.
   long sgbm_news = 0;
@@ -420,9 +410,9 @@ void test_pipeline() {
       D.push_back(cv::Mat(rc.size(), CV_16S));
       sg->compute(L.back(), R.back(), D.back());  // warm
     }
-    const long b0 = g_news.load();
+    const long b0 = act::test::allocations();
     for (std::size_t i = 0; i < L.size(); ++i) sg->compute(L[i], R[i], D[i]);
-    sgbm_news = 3 * (g_news.load() - b0);
+    sgbm_news = 3 * (act::test::allocations() - b0);
   }
   std::cout << "operator new calls in 3 warm frames: " << frame_news << ", of which inside cv::StereoSGBM::compute "
             << sgbm_news << " (" << pipe.estimator().crops_used() << " crops per frame)\n";

@@ -9,14 +9,7 @@
 #include <new>
 
 // Counts heap allocations, to prove update() allocates nothing.
-static std::atomic<long> g_allocations{0};
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "alloc_counter.hpp"
 
 using namespace act::planning;
 using V3 = Vec3<double>;
@@ -210,10 +203,10 @@ int main() {
         planners.emplace_back(p);
       }
     ReplanOutput<double> o;
-    const long before = g_allocations.load();
+    const long before = act::test::allocations();
     for (const auto& pl : planners)
       for (const auto& in : ins) pl.update(in, o);
-    const long after = g_allocations.load();  // read before ACT_CHECK builds its message string
+    const long after = act::test::allocations();  // read before ACT_CHECK builds its message string
     ACT_CHECK(after == before);
   }
   return act::test::finish();
