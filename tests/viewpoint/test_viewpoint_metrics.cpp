@@ -23,8 +23,8 @@ int main() {
   // Fig. 11 metric on a T-pose (best-view line = y through the centre).
   {
     const auto pose = act::test::t_pose();
-    V3 c;
-    centroid(pose, c);
+    V3 c = V3::Zero();
+    ACT_CHECK(centroid(pose, c));
     ACT_CHECK_NEAR(view_angle_error<double>(c + V3(0, -3, 0), pose), 0.0, 1e-12);
     ACT_CHECK_NEAR(view_angle_error<double>(c + V3(0, 3, 0), pose), 0.0, 1e-12);  // from behind: same line
     ACT_CHECK_NEAR(view_angle_error<double>(c + V3(3, 3, 0), pose), pi / 4, 1e-12);

@@ -171,6 +171,11 @@ class Cinematographer {
   /// noexcept, no allocation; the result always has a finite gimbal pitch.
   void update(Scalar t, const Frame& measured, const State& drone, Output& out) noexcept {
     out.status = CinematographerStatus::no_subject;
+    // Reasons of this frame only: a field the frame does not reach must not keep last frame's.
+    out.plan_status = planning::PlanStatus::invalid_input;
+    out.retreat_status = planning::PlanStatus::invalid_input;
+    out.view_status = viewpoint::ViewpointStatus::invalid_input;
+    out.refine_code = RefineCode::Ok;
     out.replan_tried = false;
     out.retries = 0;
     out.gimbal_pitch = gimbal_;

@@ -8,7 +8,8 @@
 // works, 4.8 included, and up-sampling is band-limited interpolation).
 //   reference rate  f_r = min(new rate, native rate)
 //   cut-off (-6 dB) f_c = 0.4 f_r;  Blackman transition 0.3 f_r .. 0.5 f_r
-//   half-width      T   = 2.75 / (0.1 f_r) ... see kernel_half_width()
+//   length          L   = 5.5 / (0.2 f_r) = 27.5 / f_r (Blackman: transition 5.5 / L),
+//                   half-width 13.75 / f_r; see kernel_half_width()
 // so motion below 0.3 f_r (9 Hz at 30 Hz, 7.5 Hz at 25 Hz) passes within 0.2 %
 // and what would alias (>= 0.5 f_r) is attenuated by >= 70 dB. The kernel is
 // symmetric: no delay. Edges: point reflection about the end sample

@@ -17,6 +17,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 
 namespace act::planning {
 
@@ -148,6 +149,11 @@ template <typename S, int N>
 SignCertificate certify_nonnegative(const Bernstein<S, N>& b, S tol, S& witness, int max_depth = 20) noexcept {
   constexpr int kMaxDepth = 30;
   max_depth = std::clamp(max_depth, 0, kMaxDepth);
+  // A non-finite coefficient (NaN input, or overflow from huge inputs) proves nothing:
+  // every comparison below must fail closed, so refuse it up front.
+  if (!(tol >= S(0)) || !std::isfinite(tol)) { witness = S(0.5); return SignCertificate::undecided; }
+  for (int i = 0; i <= N; ++i)
+    if (!std::isfinite(b[i])) { witness = S(0.5); return SignCertificate::undecided; }
   {  // fast path: decided by the coefficients on [0, 1] themselves
     if (b[0] < -tol) { witness = S(0); return SignCertificate::negative; }
     if (b[N] < -tol) { witness = S(1); return SignCertificate::negative; }
@@ -168,8 +174,9 @@ SignCertificate certify_nonnegative(const Bernstein<S, N>& b, S tol, S& witness,
     const Piece p = stack[--top];
     if (p.b[0] < -tol) { witness = p.lo; return SignCertificate::negative; }
     if (p.b[N] < -tol) { witness = p.lo + p.width; return SignCertificate::negative; }
-    const S mn = *std::min_element(p.b.begin(), p.b.end());
-    if (mn >= -tol) continue;  // proven on this piece
+    bool proven = true;  // written so that a NaN (overflow in the split) is never "proven"
+    for (int i = 0; i <= N; ++i) proven = proven && p.b[i] >= -tol;
+    if (proven) continue;  // proven on this piece
     if (p.depth >= max_depth) { open = true; witness = p.lo + S(0.5) * p.width; continue; }
     Piece l{{}, p.lo, S(0.5) * p.width, p.depth + 1};
     Piece r{{}, p.lo + S(0.5) * p.width, S(0.5) * p.width, p.depth + 1};

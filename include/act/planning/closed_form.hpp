@@ -93,7 +93,7 @@ class MinSnapFamily {
     K(3, 3) = j0 / S(6);
     // r: right-hand sides of the end equations, one column per power of T.
     Eigen::Matrix<S, 4, 4> r = Eigen::Matrix<S, 4, 4>::Zero();
-    Eigen::Matrix<S, 4, 4> Minv;
+    Eigen::Matrix<S, 4, 4> Minv = Eigen::Matrix<S, 4, 4>::Zero();  // every case sets it; GCC -O3 cannot see that
     switch (end) {
       case EndCondition::rest:  // rows: f, f', f'', f''' at tau = 1
         r.row(0) << pf - p0, -v0, -a0 / S(2), -j0 / S(6);

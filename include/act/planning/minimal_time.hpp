@@ -199,6 +199,7 @@ class MinimalTimeSearch {
       stack[top++] = Interval{mid, iv.b};
       stack[top++] = Interval{iv.a, mid};
     }
+    res.unresolved += top;  // budget exhausted: the pending intervals were never decided
     return res;
   }
 
