@@ -62,6 +62,8 @@ struct Options {
   std::string side = "nearer";
   bool hold_replan = true;
   bool retreat = true;
+  bool escape = true;
+  double escape_horizon = 2.0, escape_margin = 0.5;
   // Planning (Sec. IV.B)
   double vmax = 1.5, amax = 2.5, max_yaw_rate_deg = 1.5 / kDeg, stretch = 1.2, safety_radius = 2;
   int retries = 5;
@@ -122,6 +124,9 @@ act::cinematographer::CinematographerParams<double> act_params(const Options& o)
   p.viewpoint.side = o.side == "front" ? act::viewpoint::Side::front : act::viewpoint::Side::nearer_camera;
   p.replan_held_views = o.hold_replan;
   p.retreat_on_rejection = o.retreat;
+  p.escape_on_danger = o.escape;
+  p.escape.horizon = o.escape_horizon;
+  p.escape.margin = o.escape_margin;
   return p;
 }
 
@@ -186,6 +191,8 @@ ClipResult run_system(const std::string& sys, const act::sim::ClipReplay& clip, 
       pk.planning = p.planning;
       pk.replan_held_views = p.replan_held_views;
       pk.retreat_on_rejection = p.retreat_on_rejection;
+      pk.escape_on_danger = p.escape_on_danger;
+      pk.escape = p.escape;
       act::sim::ActSystem<act::KalmanRefiner<double>> s(pk);
       return act::sim::simulate<act::sim::Segment>(clip, s, perception, sp, name, sys);
     }
@@ -196,6 +203,9 @@ ClipResult run_system(const std::string& sys, const act::sim::ClipReplay& clip, 
   ap.planning = plan_params(o);
   ap.camera_rate_hz = o.rate;
   ap.min_height = o.min_height;
+  ap.escape_on_danger = o.escape;
+  ap.escape.horizon = o.escape_horizon;
+  ap.escape.margin = o.escape_margin;
   act::sim::ActiveTrackSystem s(ap);
   s.set_first_pose(clip.frame(0));
   return act::sim::simulate<act::sim::Segment>(clip, s, perception, sp, name, sys);
@@ -343,6 +353,13 @@ int main(int argc, char** argv) {
   app.add_option("--retreat", o.retreat, "When the segment to the viewpoint is rejected, try one to the current bearing at the "
                                          "same radius (act's addition); false = keep flying, as the paper.")
       ->capture_default_str()->group(g_vp);
+
+  app.add_option("--escape", o.escape, "Look-ahead safety (act's addition): when the plan to be flown comes within "
+                                       "r_s + margin of the subject's predicted centre within the horizon, fly an escape "
+                                       "segment instead; false = the paper's per-segment check only.")
+      ->capture_default_str()->group(g_vp);
+  app.add_option("--escape-horizon", o.escape_horizon, "Look-ahead horizon of --escape (s).")->capture_default_str()->group(g_vp);
+  app.add_option("--escape-margin", o.escape_margin, "Margin over r_s that --escape keeps (m).")->capture_default_str()->group(g_vp);
 
   const char* g_pl = "Planning (Sec. IV.B)";
   app.add_option("--vmax", o.vmax, "Maximum speed (m/s).")->capture_default_str()->group(g_pl);

@@ -67,6 +67,26 @@ int main() {
     check_invariants(sim::simulate<sim::Segment>(clip, at, perfect, sp, name, "activetrack"), clip.size());
   }
 
+  // A runner (35_17, 3.2 m/s) coming straight at both drones from 4 m: faster than their
+  // 1.5 m/s, so only the look-ahead escape (planning/safety_guard.hpp) keeps the sphere;
+  // without it the paper's per-segment check lets the runner through it.
+  {
+    const sim::ClipReplay clip(act::mocap::resample(act::mocap::load_clip(dir / "35_17.amc"), 25.0));
+    sim::ActSystem<> act_sys;
+    const auto R = sim::simulate<sim::Segment>(clip, act_sys, perfect, sp, "35_17", "act");
+    check_invariants(R, clip.size());
+    ACT_CHECK(R.summary.status_counts.count("escape") == 1);
+    sim::ActiveTrackSystem at;
+    at.set_first_pose(clip.frame(0));
+    check_invariants(sim::simulate<sim::Segment>(clip, at, perfect, sp, "35_17", "activetrack"), clip.size());
+    act::cinematographer::CinematographerParams<double> no_escape;
+    no_escape.escape_on_danger = false;
+    sim::ActSystem<> paper_only(no_escape);
+    const auto P = sim::simulate<sim::Segment>(clip, paper_only, perfect, sp, "35_17", "act without escape");
+    std::printf("35_17 without the escape: min distance %.3f m\n", P.summary.min_distance_m);
+    ACT_CHECK(P.summary.min_distance_m < 2.0);
+  }
+
   // Faulty perception: 20% joints missing, 10% frames lost (all NaN), 5% joints NaN but flagged valid.
   {
     const sim::ClipReplay clip(act::mocap::resample(act::mocap::load_clip(dir / "120_11.amc"), 25.0));

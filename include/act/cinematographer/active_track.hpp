@@ -13,14 +13,19 @@
 //   * with the same limits, safety sphere and segment generator as ACT (act::planning::
 //     Replanner, re-planned every frame from the flown state), so any difference in the
 //     footage comes from where each system decides to go, not from how it flies.
-// Missing subject (no valid joint): the drone keeps flying its segment (which ends at rest).
-// update() is noexcept and allocation-free.
+//   * with the same look-ahead safety as ACT (planning/safety_guard.hpp, `escape_on_danger`):
+//     a follower 4 m in front of a runner is run over otherwise, whatever its leash says.
+// Missing subject (no valid joint): the drone keeps flying its segment (which ends at rest),
+// guarded for escape.subject_memory seconds against the subject's last motion.
+// update() is noexcept and allocation-free; before reset() it answers not_reset.
 #pragma once
 
 #include <act/core/error.hpp>
 #include <act/core/frames.hpp>
 #include <act/core/skeleton.hpp>
 #include <act/planning/replanner.hpp>
+#include <act/planning/safety_guard.hpp>
+#include <act/cinematographer/gimbal.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -36,7 +41,10 @@ struct ActiveTrackParams {
   Scalar camera_rate_hz = 25;                     ///< frame rate; the lead time of the target
   Scalar velocity_smoothing_s = Scalar(0.3);      ///< time constant of the subject velocity estimate (s)
   Scalar max_subject_speed = 12;                  ///< m/s clamp of that estimate
-  Scalar min_height = Scalar(0.3);                ///< m, the same floor as ACT's viewpoints
+  Scalar min_height = Scalar(0.3);                ///< m above ground_z, the same floor as ACT's viewpoints
+  Scalar ground_z = 0;                            ///< m, ground height in W (as ViewpointOptions::ground_z)
+  bool escape_on_danger = true;                   ///< the same look-ahead safety as ACT
+  planning::EscapeParameters<Scalar> escape{};    ///< its parameters (min_z: ground_z + min_height is used)
   Scalar gimbal_min_pitch = frames::pi<Scalar>() / Scalar(-2);
   Scalar gimbal_max_pitch = frames::pi<Scalar>() / Scalar(6);
 
@@ -46,23 +54,29 @@ struct ActiveTrackParams {
     if (!(velocity_smoothing_s >= 0)) throw InvalidParameter("velocity_smoothing_s", "must be >= 0");
     if (!(max_subject_speed >= 0)) throw InvalidParameter("max_subject_speed", "must be >= 0");
     if (!std::isfinite(min_height)) throw InvalidParameter("min_height", "must be finite");
+    if (!std::isfinite(ground_z)) throw InvalidParameter("ground_z", "must be finite");
+    escape.validate();
     if (!(gimbal_min_pitch <= gimbal_max_pitch)) throw InvalidParameter("gimbal_min_pitch", "must be <= gimbal_max_pitch");
   }
 };
 
 enum class ActiveTrackStatus : std::uint8_t {
   following,      ///< segment re-planned to the follow point
+  escape,         ///< the plan would come within r_s + margin over the horizon: escape segment instead
   plan_rejected,  ///< no segment (see plan_status): keep flying the current one
   no_subject,     ///< no valid joint: keep flying, gimbal held
   invalid_input,  ///< non-finite time or drone state
+  not_reset,      ///< update() before reset(): no offset to keep yet
 };
 
 constexpr std::string_view to_string(ActiveTrackStatus s) noexcept {
   switch (s) {
     case ActiveTrackStatus::following: return "following";
+    case ActiveTrackStatus::escape: return "escape";
     case ActiveTrackStatus::plan_rejected: return "plan_rejected";
     case ActiveTrackStatus::no_subject: return "no_subject";
     case ActiveTrackStatus::invalid_input: return "invalid_input";
+    case ActiveTrackStatus::not_reset: return "not_reset";
   }
   return "unknown";
 }
@@ -71,13 +85,17 @@ template <typename Scalar = double>
 struct ActiveTrackOutput {
   ActiveTrackStatus status = ActiveTrackStatus::no_subject;
   planning::PlanStatus plan_status = planning::PlanStatus::invalid_input;
-  planning::MinSnapSegment<Scalar> segment;  ///< valid when status == following
+  planning::MinSnapSegment<Scalar> segment;  ///< valid when has_segment()
   Eigen::Matrix<Scalar, 3, 1> target = Eigen::Matrix<Scalar, 3, 1>::Zero();
   Scalar target_yaw = 0;
   Scalar gimbal_pitch = 0;
   Scalar gimbal_yaw = 0;  ///< pan centring the subject (3-axis gimbal), rad ENU
   int retries = 0;
-  bool has_segment() const noexcept { return status == ActiveTrackStatus::following; }
+  planning::GuardVerdict guard = planning::GuardVerdict::no_subject;  ///< the look-ahead's verdict
+  Scalar predicted_clearance = std::numeric_limits<Scalar>::infinity();  ///< m, of the plan before any escape
+  bool has_segment() const noexcept {
+    return status == ActiveTrackStatus::following || status == ActiveTrackStatus::escape;
+  }
 };
 
 template <typename Scalar = double>
@@ -86,7 +104,10 @@ class ActiveTrack {
   using Vec3 = Eigen::Matrix<Scalar, 3, 1>;
   using State = planning::DroneState<Scalar>;
 
-  explicit ActiveTrack(const ActiveTrackParams<Scalar>& p = {}) : p_((p.validate(), p)), planner_(p.planning) {}
+  explicit ActiveTrack(const ActiveTrackParams<Scalar>& p = {})
+      : p_((p.validate(), p)),
+        planner_(p.planning),
+        guard_(escape_parameters(p), p.planning.limits, p.planning.safety_radius, p.planning.certify_depth) {}
 
   /// Records the offset to keep: horizontal distance and height of `drone` relative to the
   /// centre of `subject`. Throws act::InvalidParameter when the subject has no valid joint
@@ -105,6 +126,8 @@ class ActiveTrack {
     last_t_ = -std::numeric_limits<Scalar>::infinity();
     gimbal_ = gimbal_pitch;
     pan_ = drone.yaw;
+    guard_.reset();
+    reset_ = true;
   }
 
   Scalar distance() const noexcept { return distance_; }
@@ -116,10 +139,45 @@ class ActiveTrack {
     out.retries = 0;
     out.gimbal_pitch = gimbal_;
     out.gimbal_yaw = std::isfinite(pan_) ? pan_ : drone.yaw;
+    out.guard = planning::GuardVerdict::no_subject;
+    out.predicted_clearance = std::numeric_limits<Scalar>::infinity();
+    if (!reset_) {
+      out.status = ActiveTrackStatus::not_reset;
+      return;
+    }
     if (!std::isfinite(t) || !drone.all_finite()) {
       out.status = ActiveTrackStatus::invalid_input;
       return;
     }
+    follow(t, measured, drone, out);
+    if (p_.escape_on_danger) {
+      guard_.check(t, drone, out.has_segment() ? &out.segment : nullptr, guard_result_);
+      out.guard = guard_result_.verdict;
+      out.predicted_clearance = guard_result_.clearance.minimum;
+      if (guard_result_.verdict == planning::GuardVerdict::escape) {
+        out.status = ActiveTrackStatus::escape;
+        out.segment = guard_result_.escape.segment;
+        out.target = guard_result_.escape.target;
+        out.retries = 0;
+        const Scalar lead = Scalar(1) / p_.camera_rate_hz;
+        planning::SubjectPrediction<Scalar> next;
+        if (guard_.predict(t + lead, next))
+          aim_gimbal<Scalar>(out.segment.position(lead), next.position, p_.gimbal_min_pitch, p_.gimbal_max_pitch, gimbal_, pan_);
+        out.gimbal_pitch = gimbal_;
+        out.gimbal_yaw = pan_;
+      }
+    }
+    if (out.has_segment()) guard_.commit(t, out.segment);
+  }
+
+ private:
+  static planning::EscapeParameters<Scalar> escape_parameters(const ActiveTrackParams<Scalar>& p) noexcept {
+    planning::EscapeParameters<Scalar> e = p.escape;
+    e.min_z = p.ground_z + p.min_height;
+    return e;
+  }
+
+  void follow(Scalar t, const SkeletonFrame<Scalar>& measured, const State& drone, ActiveTrackOutput<Scalar>& out) noexcept {
     Vec3 c;
     bool ok = false;
     {  // centroid of the finite valid joints (a tracker would reject a garbage box)
@@ -148,6 +206,7 @@ class ActiveTrack {
     last_centre_ = c;
     last_t_ = t;
     have_last_ = true;
+    guard_.observe(t, c, velocity_);
 
     // Follow point: the kept distance on the current bearing, the kept height, a frame ahead.
     const Scalar lead = Scalar(1) / p_.camera_rate_hz;
@@ -156,7 +215,7 @@ class ActiveTrack {
     const Scalar h = std::hypot(d.x(), d.y());
     if (h > Scalar(1e-3)) bearing_ = std::atan2(d.y(), d.x());
     out.target = cn + Vec3(distance_ * std::cos(bearing_), distance_ * std::sin(bearing_), height_);
-    out.target.z() = std::max(out.target.z(), p_.min_height);
+    out.target.z() = std::max(out.target.z(), p_.ground_z + p_.min_height);
     out.target_yaw = std::atan2(cn.y() - out.target.y(), cn.x() - out.target.x());
 
     planning::ReplanInput<Scalar> in;
@@ -176,21 +235,17 @@ class ActiveTrack {
     } else {
       out.status = ActiveTrackStatus::plan_rejected;
     }
-    const Vec3 look = cn - cam_next;
-    if (look.norm() > Scalar(1e-6)) {
-      Scalar yaw = 0, pitch = 0;
-      frames::yaw_pitch_from_direction<Scalar>(look, yaw, pitch);
-      gimbal_ = std::clamp(pitch, p_.gimbal_min_pitch, p_.gimbal_max_pitch);
-      pan_ = yaw;
-    }
+    aim_gimbal<Scalar>(cam_next, cn, p_.gimbal_min_pitch, p_.gimbal_max_pitch, gimbal_, pan_);
     out.gimbal_pitch = gimbal_;
     out.gimbal_yaw = pan_;
   }
 
- private:
   ActiveTrackParams<Scalar> p_;
   planning::Replanner<Scalar> planner_;
   planning::ReplanOutput<Scalar> plan_;
+  planning::SafetyGuard<Scalar> guard_;
+  planning::GuardResult<Scalar> guard_result_;
+  bool reset_ = false;
   Scalar distance_ = 0, height_ = 0, bearing_ = 0, gimbal_ = 0, pan_ = 0;
   Vec3 last_centre_ = Vec3::Zero(), velocity_ = Vec3::Zero();
   Scalar last_t_ = 0;

@@ -25,6 +25,13 @@
 //    at the same radius is tried before keeping the old one (`retreat_on_rejection`).
 //  * Gimbal: pitch of the line from the drone's position at the next frame (on the segment
 //    it will fly) to the predicted subject centre, within the gimbal's range.
+//  * Look-ahead safety (`escape_on_danger`, act's addition): after the decision above, the
+//    plan to be flown (the new segment, or the one being flown, then hovering at its end)
+//    is checked against the subject's predicted centre over `escape.horizon`; if it comes
+//    within r_s + margin, an escape segment that gains clearance replaces it (status escape;
+//    planning/safety_guard.hpp). A subject lost by perception is guarded for
+//    `escape.subject_memory` seconds from its last motion. The guard assumes the caller flies
+//    the segments it is handed.
 //
 // Memory: fixed after construction (the refiner's windows, the selector's history, one
 // segment). update() is noexcept and allocation-free; parameters are validated once by
@@ -34,7 +41,9 @@
 #include <act/core/error.hpp>
 #include <act/core/frames.hpp>
 #include <act/core/skeleton.hpp>
+#include <act/cinematographer/gimbal.hpp>
 #include <act/planning/replanner.hpp>
+#include <act/planning/safety_guard.hpp>
 #include <act/refinement/polynomial_refiner.hpp>
 #include <act/viewpoint/viewpoint_selector.hpp>
 
@@ -62,6 +71,11 @@ struct CinematographerParams {
   /// the same radius (within the pitch and height limits). Not in the paper, whose answer is
   /// to keep flying: a subject walking at the drone then walks into it (docs/cinematographer.md).
   bool retreat_on_rejection = true;
+  /// Look-ahead safety (not in the paper): escape when the plan to be flown comes within
+  /// r_s + escape.margin of the subject's predicted centre within escape.horizon.
+  bool escape_on_danger = true;
+  /// Its parameters; escape.min_z is ignored: the loop uses viewpoint.ground_z + viewpoint.min_height.
+  planning::EscapeParameters<Scalar> escape{};
   Scalar max_subject_speed = 12;        ///< m/s, clamp of the velocity used for the safety sphere
   Scalar gimbal_min_pitch = viewpoint::deg(Scalar(-90));  ///< rad, gimbal range (Zenmuse X3: -90 .. +30 deg)
   Scalar gimbal_max_pitch = viewpoint::deg(Scalar(30));
@@ -72,6 +86,11 @@ struct CinematographerParams {
       throw InvalidParameter("camera_rate_hz", "must be finite and > 0");
     viewpoint.validate();
     planning.validate();
+    escape.validate();
+    if (!(viewpoint.r0 > planning.safety_radius))
+      throw InvalidParameter("viewpoint.r0", "must be > planning.safety_radius: every viewpoint would be inside the sphere");
+    if (!(viewpoint.min_pitch >= gimbal_min_pitch && viewpoint.max_pitch <= gimbal_max_pitch))
+      throw InvalidParameter("viewpoint.min_pitch", "the viewpoint pitch range must lie within the gimbal's range");
     if (!(max_subject_speed >= 0) || !std::isfinite(max_subject_speed))
       throw InvalidParameter("max_subject_speed", "must be finite and >= 0");
     const Scalar half_pi = frames::pi<Scalar>() / 2;
@@ -89,6 +108,8 @@ enum class CinematographerStatus : std::uint8_t {
   retreat,             ///< the segment to the viewpoint was rejected (plan_status says why);
                        ///< re-planned to the current bearing at the viewpoint's radius
   fallback,            ///< viewpoint and retreat rejected; the planner's fallback segment (plan_status)
+  escape,              ///< the plan would come within r_s + margin over the horizon: escape segment
+                       ///< (escape_status; plan_status / retreat_status say what was rejected or replaced)
   plan_rejected,       ///< no segment (see plan_status): keep flying the current one
   view_skipped,        ///< held view and replan_held_views == false: keep flying the current one
   no_subject,          ///< too few joints after refinement and no model: keep flying, gimbal held
@@ -102,6 +123,7 @@ constexpr std::string_view to_string(CinematographerStatus s) noexcept {
     case CinematographerStatus::held_view: return "held_view";
     case CinematographerStatus::retreat: return "retreat";
     case CinematographerStatus::fallback: return "fallback";
+    case CinematographerStatus::escape: return "escape";
     case CinematographerStatus::plan_rejected: return "plan_rejected";
     case CinematographerStatus::view_skipped: return "view_skipped";
     case CinematographerStatus::no_subject: return "no_subject";
@@ -113,7 +135,8 @@ constexpr std::string_view to_string(CinematographerStatus s) noexcept {
 
 constexpr bool has_segment(CinematographerStatus s) noexcept {
   return s == CinematographerStatus::new_view || s == CinematographerStatus::held_view ||
-         s == CinematographerStatus::retreat || s == CinematographerStatus::fallback;
+         s == CinematographerStatus::retreat || s == CinematographerStatus::fallback ||
+         s == CinematographerStatus::escape;
 }
 
 template <typename Scalar = double>
@@ -127,6 +150,11 @@ struct CinematographerOutput {
   bool replan_tried = false;
   planning::MinSnapSegment<Scalar> segment;  ///< valid when has_segment(status); starts at t
   int retries = 0;                          ///< planner stretches (Sec. IV.B)
+  /// Look-ahead (escape_on_danger): verdict, the predicted clearance (m) of the plan before
+  /// any escape (+inf when not checked), and the escape search's status when one ran.
+  planning::GuardVerdict guard = planning::GuardVerdict::no_subject;
+  Scalar predicted_clearance = std::numeric_limits<Scalar>::infinity();
+  planning::EscapeStatus escape_status = planning::EscapeStatus::invalid_input;
   Scalar gimbal_pitch = 0;                  ///< rad, up positive, to hold until the next frame
   /// rad, ENU: the pan (world yaw of the optical axis) that centres the predicted subject, for
   /// a 3-axis gimbal (the paper's Zenmuse X3 pans); a pitch-only gimbal ignores it and films
@@ -154,7 +182,8 @@ class Cinematographer {
         refiner_(p.refinement),
         selector_(p.viewpoint),
         planner_(without_fallback(p.planning)),
-        fallback_planner_(p.planning) {}
+        fallback_planner_(p.planning),
+        guard_(escape_parameters(p), p.planning.limits, p.planning.safety_radius, p.planning.certify_depth) {}
 
   const Params& params() const noexcept { return p_; }
 
@@ -162,6 +191,7 @@ class Cinematographer {
   void reset(Scalar gimbal_pitch = 0) noexcept {
     refiner_.reset();
     selector_.reset();
+    guard_.reset();
     gimbal_ = gimbal_pitch;
     pan_ = std::numeric_limits<Scalar>::quiet_NaN();
   }
@@ -178,6 +208,9 @@ class Cinematographer {
     out.refine_code = RefineCode::Ok;
     out.replan_tried = false;
     out.retries = 0;
+    out.guard = planning::GuardVerdict::no_subject;
+    out.predicted_clearance = std::numeric_limits<Scalar>::infinity();
+    out.escape_status = planning::EscapeStatus::invalid_input;
     out.gimbal_pitch = gimbal_;
     out.gimbal_yaw = std::isfinite(pan_) ? pan_ : drone.yaw;
     out.refined_joints = 0;
@@ -193,6 +226,49 @@ class Cinematographer {
       out.status = CinematographerStatus::rejected_time;
       return;
     }
+    decide(t, drone, rs, out);
+    // 5. Look-ahead over the plan just decided (or the one being flown).
+    if (p_.escape_on_danger) {
+      guard_.check(t, drone, out.has_segment() ? &out.segment : nullptr, guard_result_);
+      out.guard = guard_result_.verdict;
+      out.predicted_clearance = guard_result_.clearance.minimum;
+      out.escape_status = guard_result_.escape_status;
+      if (guard_result_.verdict == planning::GuardVerdict::escape) {
+        out.status = CinematographerStatus::escape;
+        out.segment = guard_result_.escape.segment;
+        out.target = guard_result_.escape.target;
+        out.retries = 0;
+        const Scalar dt = Scalar(1) / p_.camera_rate_hz;
+        planning::SubjectPrediction<Scalar> next;
+        if (guard_.predict(t + dt, next)) aim_gimbal(out.segment.position(dt), next.position, out);
+      }
+    }
+    if (out.has_segment()) guard_.commit(t, out.segment);
+  }
+
+  Output update(Scalar t, const Frame& measured, const State& drone) noexcept {
+    Output o;
+    update(t, measured, drone, o);
+    return o;
+  }
+
+  const Frame& refined() const noexcept { return refined_; }
+  const Frame& predicted() const noexcept { return predicted_; }
+  const Refiner& refiner() const noexcept { return refiner_; }
+  const viewpoint::ViewpointSelector<Scalar>& selector() const noexcept { return selector_; }
+  const planning::Replanner<Scalar>& planner() const noexcept { return planner_; }
+  /// The look-ahead of the last update (verdict, clearances, the escape searched).
+  const planning::GuardResult<Scalar>& guard_result() const noexcept { return guard_result_; }
+
+ private:
+  static planning::EscapeParameters<Scalar> escape_parameters(const Params& p) noexcept {
+    planning::EscapeParameters<Scalar> e = p.escape;
+    e.min_z = p.viewpoint.ground_z + p.viewpoint.min_height;
+    return e;
+  }
+
+  /// Steps 2-4: predict, select the viewpoint, re-plan (with the retreat and the fallback).
+  void decide(Scalar t, const State& drone, const RefineStatus& rs, Output& out) noexcept {
     out.refined_joints = static_cast<int>(refined_.valid.count());
     for (JointRefinement r : rs.joints) out.model_joints += uses_model(r) ? 1 : 0;
 
@@ -202,7 +278,7 @@ class Cinematographer {
       predicted_ = refined_;
     Vec3 centre_now;
     if (static_cast<int>(predicted_.valid.count()) < p_.min_refined_joints || !centroid(refined_, centre_now)) {
-      out.status = CinematographerStatus::no_subject;
+      out.status = CinematographerStatus::no_subject;  // the guard extrapolates the last subject seen
       return;
     }
     // Subject motion for the safety sphere: the model's mean joint velocity at t.
@@ -219,6 +295,7 @@ class Cinematographer {
       const Scalar s = v.norm();
       if (!(s <= p_.max_subject_speed)) v = s > 0 && std::isfinite(s) ? Vec3(v * (p_.max_subject_speed / s)) : Vec3::Zero();
     }
+    guard_.observe(t, centre_now, v);
 
     // 3. Viewpoint of the predicted pose, from the current camera.
     out.viewpoint = selector_.update(predicted_, t + dt, viewpoint::CameraState<Scalar>{drone.position, drone.yaw});
@@ -248,22 +325,24 @@ class Cinematographer {
       aim_gimbal(out.segment.position(dt), centre_next, out);
       return;
     }
+    const planning::PlanStatus primary = out.plan_status;
     // 4b. Retreat: stay on the current bearing at the viewpoint's radius (away from a subject
     // that comes at the drone), if the planner's start checks passed.
-    if (p_.retreat_on_rejection && (out.plan_status == planning::PlanStatus::enters_safety_sphere ||
-                                    out.plan_status == planning::PlanStatus::infeasible_after_retries ||
-                                    out.plan_status == planning::PlanStatus::no_feasible_time)) {
+    if (p_.retreat_on_rejection && (primary == planning::PlanStatus::enters_safety_sphere ||
+                                    primary == planning::PlanStatus::infeasible_after_retries ||
+                                    primary == planning::PlanStatus::no_feasible_time)) {
       Vec3 off = drone.position - centre_next;
       if (off.norm() > Scalar(1e-6)) {
         bool pc = false, hc = false;
         const Scalar az = std::atan2(off.y(), off.x());
         const Vec3 dir = viewpoint::detail::limit_direction<Scalar>(Vec3(off.normalized()), centre_next,
                                                                     out.viewpoint.radius, az, p_.viewpoint, pc, hc);
-        in.target_position = centre_next + out.viewpoint.radius * dir;
-        in.target_yaw = std::atan2(-dir.y(), -dir.x());
-        out.retreat_status = planner_.update(in, plan_);
+        planning::ReplanInput<Scalar> back = in;
+        back.target_position = centre_next + out.viewpoint.radius * dir;
+        back.target_yaw = std::atan2(-dir.y(), -dir.x());
+        out.retreat_status = planner_.update(back, plan_);
         if (planning::has_segment(out.retreat_status)) {
-          out.target = in.target_position;
+          out.target = back.target_position;
           out.retries = plan_.retries;
           out.segment = plan_.segment;
           out.status = CinematographerStatus::retreat;
@@ -272,12 +351,11 @@ class Cinematographer {
         }
       }
     }
-    // 4c. The planner's own fallback (free end, or a braking segment), last: a stop in front
-    // of an approaching subject is certified only for the segment's duration.
+    // 4c. The planner's own fallback (free end, or a braking segment) to the viewpoint, last:
+    // a stop in front of an approaching subject is certified only for the segment's duration.
+    // Only the fallback runs: the primary policy has answered `primary` above.
     if (p_.planning.fallback != planning::Fallback::none) {
-      in.target_position = out.viewpoint.position;
-      in.target_yaw = out.viewpoint.yaw;
-      const planning::PlanStatus fs = fallback_planner_.update(in, plan_);
+      const planning::PlanStatus fs = fallback_planner_.update_fallback(in, primary, plan_);
       if (planning::has_segment(fs)) {
         out.plan_status = fs;
         out.target = plan_.segment.position(plan_.segment.duration());
@@ -292,32 +370,13 @@ class Cinematographer {
     aim_gimbal(drone.position + drone.velocity * dt, centre_next, out);
   }
 
-  Output update(Scalar t, const Frame& measured, const State& drone) noexcept {
-    Output o;
-    update(t, measured, drone, o);
-    return o;
-  }
-
-  const Frame& refined() const noexcept { return refined_; }
-  const Frame& predicted() const noexcept { return predicted_; }
-  const Refiner& refiner() const noexcept { return refiner_; }
-  const viewpoint::ViewpointSelector<Scalar>& selector() const noexcept { return selector_; }
-  const planning::Replanner<Scalar>& planner() const noexcept { return planner_; }
-
- private:
   static planning::ReplanParameters<Scalar> without_fallback(planning::ReplanParameters<Scalar> p) noexcept {
     p.fallback = planning::Fallback::none;
     return p;
   }
 
   void aim_gimbal(const Vec3& camera, const Vec3& centre, Output& out) noexcept {
-    Scalar yaw = 0, pitch = 0;
-    const Vec3 d = centre - camera;
-    if (d.allFinite() && d.norm() > Scalar(1e-6)) {
-      frames::yaw_pitch_from_direction<Scalar>(d, yaw, pitch);
-      gimbal_ = std::clamp(pitch, p_.gimbal_min_pitch, p_.gimbal_max_pitch);
-      pan_ = yaw;
-    }
+    cinematographer::aim_gimbal<Scalar>(camera, centre, p_.gimbal_min_pitch, p_.gimbal_max_pitch, gimbal_, pan_);
     out.gimbal_pitch = gimbal_;
     if (std::isfinite(pan_)) out.gimbal_yaw = pan_;
   }
@@ -327,6 +386,8 @@ class Cinematographer {
   viewpoint::ViewpointSelector<Scalar> selector_;
   planning::Replanner<Scalar> planner_;           ///< the user's planning parameters without the fallback
   planning::Replanner<Scalar> fallback_planner_;  ///< with it: tried after the retreat
+  planning::SafetyGuard<Scalar> guard_;           ///< look-ahead and escape (escape_on_danger)
+  planning::GuardResult<Scalar> guard_result_;
   planning::ReplanOutput<Scalar> plan_;
   Frame refined_, predicted_, velocity_;
   Scalar gimbal_ = 0;

@@ -167,24 +167,50 @@ class Replanner {
   }
 
   PlanStatus update(const ReplanInput<S>& in, ReplanOutput<S>& out) const noexcept {
+    if (!start_checks(in, out)) return out.status;
+    const PlanStatus primary = plan_to_target(in, p_.end, out);
+    out.primary_status = primary;
+    if (has_segment(primary) || p_.fallback == Fallback::none) return out.status = primary;
+    return fallbacks(in, primary, out);
+  }
+
+  /// Only the fallbacks of this planner's `fallback` setting, for a caller that already ran
+  /// the primary policy (e.g. a Replanner with Fallback::none on the same input) and got
+  /// `primary` (not a segment): returns ok_fallback_* with the segment, or `primary`.
+  /// Saves re-running the primary policy (which may be a minimal-time search).
+  PlanStatus update_fallback(const ReplanInput<S>& in, PlanStatus primary, ReplanOutput<S>& out) const noexcept {
+    if (!start_checks(in, out)) return out.status;
+    out.primary_status = primary;
+    if (has_segment(primary) || p_.fallback == Fallback::none) return out.status = primary;
+    return fallbacks(in, primary, out);
+  }
+
+ private:
+  /// Input, start-limit and start-in-sphere checks; false (with out.status set) if one fails.
+  bool start_checks(const ReplanInput<S>& in, ReplanOutput<S>& out) const noexcept {
     out = ReplanOutput<S>{};
     if (!in.start.all_finite() || !in.target_position.allFinite() || !std::isfinite(in.target_yaw) ||
-        !in.subject.all_finite())
-      return finish(out, PlanStatus::invalid_input);
+        !in.subject.all_finite()) {
+      finish(out, PlanStatus::invalid_input);
+      return false;
+    }
     const Violation sv = start_violation(in.start, p_.limits);
     if (sv != Violation::none) {
       out.violation = sv;
-      return finish(out, PlanStatus::start_exceeds_limits);
+      finish(out, PlanStatus::start_exceeds_limits);
+      return false;
     }
     if ((in.start.position - in.subject.position).squaredNorm() <
         p_.safety_radius * p_.safety_radius * (S(1) - kRelativeTolerance<S>)) {
       out.violation = Violation::clearance;
-      return finish(out, PlanStatus::start_inside_sphere);
+      finish(out, PlanStatus::start_inside_sphere);
+      return false;
     }
     out.initial_duration = initial_duration(in);
-    const PlanStatus primary = plan_to_target(in, p_.end, out);
-    out.primary_status = primary;
-    if (has_segment(primary) || p_.fallback == Fallback::none) return out.status = primary;
+    return true;
+  }
+
+  PlanStatus fallbacks(const ReplanInput<S>& in, PlanStatus primary, ReplanOutput<S>& out) const noexcept {
     if (p_.fallback == Fallback::natural_end || p_.fallback == Fallback::natural_then_brake) {
       ReplanOutput<S> alt;
       alt.initial_duration = out.initial_duration;
@@ -209,7 +235,6 @@ class Replanner {
     return out.status = primary;
   }
 
- private:
   static PlanStatus finish(ReplanOutput<S>& out, PlanStatus s) noexcept {
     out.primary_status = s;
     return out.status = s;

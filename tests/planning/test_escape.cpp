@@ -1,0 +1,185 @@
+// EscapePlanner and SafetyGuard (planning/escape.hpp, planning/safety_guard.hpp): a runner
+// heading at a hovering drone (the case the paper's per-segment check loses), the guard's
+// verdicts, and a random property test of every escape segment returned: it starts at the
+// start state (C^3), stays within the limits and above the floor, ends at rest, and keeps the
+// clearance it certifies, on a dense sampling; no allocation per call.
+#include <act/planning/safety_guard.hpp>
+
+#include "alloc_counter.hpp"
+#include "check.hpp"
+
+#include <random>
+
+namespace pl = act::planning;
+using Vec3 = Eigen::Vector3d;
+
+namespace {
+// Dense sampled minimum distance to the predicted subject over [0, until], holding the end.
+double dense_clearance(const pl::MinSnapSegment<double>& seg, const pl::SubjectPrediction<double>& s, double until) {
+  double m = 1e300;
+  for (int k = 0; k <= 4000; ++k) {
+    const double t = until * k / 4000.0;
+    m = std::min(m, (seg.position(std::min(t, seg.duration())) - s.at(t)).norm());
+  }
+  return m;
+}
+
+// Every property an escape segment must have; returns false (and says why) on the first breach.
+bool escape_ok(const pl::DroneState<double>& start, const pl::SubjectPrediction<double>& subj,
+               const pl::EscapeOutput<double>& e, const pl::EscapeParameters<double>& p, const pl::DynamicLimits<double>& lim) {
+  const auto& seg = e.segment;
+  const auto s0 = seg.state(0);
+  const double T = seg.duration();
+  bool ok = (s0.position - start.position).norm() < 1e-9 && (s0.velocity - start.velocity).norm() < 1e-9 &&
+            (s0.acceleration - start.acceleration).norm() < 1e-9 && (s0.jerk - start.jerk).norm() < 1e-8 &&
+            std::abs(s0.yaw - start.yaw) < 1e-9 && std::abs(s0.yaw_rate - start.yaw_rate) < 1e-9;
+  if (!ok) std::printf("  start state not kept\n");
+  const auto sT = seg.state(T);
+  if (sT.velocity.norm() > 1e-9 || sT.acceleration.norm() > 1e-9) {
+    std::printf("  does not end at rest\n");
+    ok = false;
+  }
+  for (int k = 0; k <= 2000 && ok; ++k) {
+    const double t = T * k / 2000.0;
+    if (seg.velocity(t).norm() > lim.max_speed * (1 + 1e-6) || seg.acceleration(t).norm() > lim.max_acceleration * (1 + 1e-6) ||
+        std::abs(seg.yaw_rate(t)) > lim.max_yaw_rate * (1 + 1e-6)) {
+      std::printf("  limit exceeded at t = %.3f: |v| %.4f |a| %.4f yaw rate %.4f\n", t, seg.velocity(t).norm(),
+                  seg.acceleration(t).norm(), seg.yaw_rate(t));
+      ok = false;
+    }
+    if (seg.position(t).z() < p.min_z - 1e-9) {
+      std::printf("  below the floor at t = %.3f\n", t);
+      ok = false;
+    }
+  }
+  const double dense = dense_clearance(seg, subj, T);
+  if (dense < e.certified_clearance * (1 - 1e-6)) {
+    std::printf("  certified clearance %.4f but dense minimum %.4f\n", e.certified_clearance, dense);
+    ok = false;
+  }
+  return ok;
+}
+}  // namespace
+
+int main() {
+  const pl::DynamicLimits<double> lim;  // the paper's 1.5 m/s, 2.5 m/s^2 (+ yaw 1.5 rad/s)
+  pl::EscapeParameters<double> p;       // 2 s horizon, 0.5 m margin, floor 0.3 m
+  const double rs = 2.0, wanted = rs + p.margin;
+  const pl::EscapePlanner<double> planner(p, lim);
+
+  // 1. A runner heading at a drone hovering 4 m ahead of it and 1.5 m above its centre (the
+  //    simulator's start): staying put brings the subject's centre to 1.5 m. At 3 m/s the
+  //    escape keeps r_s over the whole horizon; at 4.5 m/s no segment from rest can (a C^3
+  //    start at rest ramps its acceleration up), but the escape still gains the most it can.
+  for (double speed : {3.0, 4.5}) {
+    pl::DroneState<double> d;
+    d.position = Vec3(4, 0, 2.5);
+    d.yaw = M_PI;
+    pl::SubjectPrediction<double> s;
+    s.position = Vec3(0, 0, 1.0);
+    s.velocity = Vec3(speed, 0, 0);
+    const double stay = pl::predicted_clearance(d.position, s, p.horizon).minimum;
+    pl::EscapeOutput<double> e;
+    const auto st = planner.plan(d, s, wanted, e);
+    const double dense = dense_clearance(e.segment, s, p.horizon);
+    std::printf("runner %.1f m/s: hovering keeps %.3f m; escape %s, T %.2f s, to (%.2f %.2f %.2f), predicted %.3f m, "
+                "dense %.3f m, certified %.3f m, %d candidates\n",
+                speed, stay, pl::to_string(st), e.segment.duration(), e.target.x(), e.target.y(), e.target.z(),
+                e.clearance.minimum, dense, e.certified_clearance, e.candidates);
+    ACT_CHECK(stay < 1.6);
+    ACT_CHECK(st == pl::EscapeStatus::found || st == pl::EscapeStatus::best_effort);
+    if (speed < 4) ACT_CHECK(dense >= rs);         // the sphere holds over the whole horizon
+    ACT_CHECK(dense >= stay + 0.3);
+    ACT_CHECK_NEAR(e.clearance.minimum, dense, 0.05);  // the 40-sample forecast is close to the dense one
+    ACT_CHECK(escape_ok(d, s, e, p, lim));
+    ACT_CHECK(e.target.z() > d.position.z());      // over the runner: the way out here
+  }
+
+  // 2. The guard: safe plan, plan to replace, inside the sphere, lost subject, bad input.
+  {
+    pl::SafetyGuard<double> g(p, lim, rs);
+    pl::GuardResult<double> r;
+    pl::DroneState<double> d;
+    d.position = Vec3(6, 0, 2.5);
+    ACT_CHECK(g.check(0.0, d, nullptr, r) == pl::GuardVerdict::no_subject);  // nothing observed yet
+    g.observe(0.0, Vec3(0, 0, 1), Vec3::Zero());
+    ACT_CHECK(g.check(0.0, d, nullptr, r) == pl::GuardVerdict::safe);
+    ACT_CHECK_NEAR(r.clearance.minimum, std::sqrt(36 + 2.25), 1e-12);
+    // A walker at 1.4 m/s toward a hovering drone 3 m away: unsafe within 2 s, escape gains.
+    d.position = Vec3(3, 0, 1.5);
+    g.observe(0.0, Vec3(0, 0, 1), Vec3(1.4, 0, 0));
+    ACT_CHECK(g.check(0.0, d, nullptr, r) == pl::GuardVerdict::escape);
+    ACT_CHECK(r.clearance.minimum < wanted && r.escape.clearance.better_than(r.clearance, p.hysteresis));
+    // The committed escape, checked a frame later from where it has taken the drone: safe, or
+    // a better escape, never a worse plan.
+    g.commit(0.0, r.escape.segment);
+    const double before = r.escape.clearance.minimum;
+    const auto d1 = r.escape.segment.state(0.04);
+    const auto v1 = g.check(0.04, d1, nullptr, r);
+    ACT_CHECK(v1 == pl::GuardVerdict::safe || v1 == pl::GuardVerdict::escape || v1 == pl::GuardVerdict::no_better_escape);
+    ACT_CHECK(r.clearance.minimum >= before - 0.1);
+    // Inside the sphere (1.2 m from a standing subject), hovering (nothing committed after
+    // reset): every plan's minimum is the distance now; the escape is the one that gets out.
+    g.reset();
+    d = pl::DroneState<double>{};
+    d.position = Vec3(1.2, 0, 1.0);
+    g.observe(1.0, Vec3(0, 0, 1), Vec3::Zero());
+    ACT_CHECK(g.check(1.0, d, nullptr, r) == pl::GuardVerdict::escape);
+    ACT_CHECK(r.escape.clearance.final > 1.2 + 1.0);  // well out of it at the end of the horizon
+    ACT_CHECK(r.escape.clearance.minimum >= 1.2 - 1e-3);  // and never closer on the way
+    // Subject not seen for more than subject_memory: nothing to guard.
+    ACT_CHECK(g.check(1.0 + p.subject_memory + 0.01, d, nullptr, r) == pl::GuardVerdict::no_subject);
+    // Non-finite observations are ignored; a NaN drone state is not guarded.
+    g.observe(3.0, Vec3(NAN, 0, 0), Vec3::Zero());
+    ACT_CHECK(g.check(3.0, d, nullptr, r) == pl::GuardVerdict::no_subject);
+    g.observe(3.0, Vec3(0, 0, 1), Vec3::Zero());
+    pl::DroneState<double> bad = d;
+    bad.velocity.x() = NAN;
+    ACT_CHECK(g.check(3.0, bad, nullptr, r) == pl::GuardVerdict::no_subject);
+    pl::EscapeOutput<double> e;
+    ACT_CHECK(planner.plan(bad, pl::SubjectPrediction<double>{}, wanted, e) == pl::EscapeStatus::invalid_input);
+    ACT_CHECK_THROWS(pl::EscapePlanner<double>([] { pl::EscapeParameters<double> q; q.horizon = 0; return q; }(), lim),
+                     act::InvalidParameter, "escape.horizon");
+    ACT_CHECK_THROWS(pl::SafetyGuard<double>(p, lim, -1.0), act::InvalidParameter, "safety_radius");
+  }
+
+  // 3. Random starts (moving, within the limits) and subjects (anywhere within 6 m, up to 5 m/s):
+  //    every escape returned keeps every property; and it allocates nothing.
+  {
+    std::mt19937 rng(20261214);
+    std::uniform_real_distribution<double> u(-1, 1);
+    int found = 0, best = 0, none = 0, bad = 0;
+    const long a0 = act::test::allocations();
+    const int n = 3000;
+    for (int i = 0; i < n; ++i) {
+      pl::DroneState<double> d;
+      d.position = Vec3(3 * u(rng), 3 * u(rng), 1.5 + 1.2 * u(rng));
+      Vec3 v(u(rng), u(rng), u(rng));
+      d.velocity = v.normalized() * (0.9 * lim.max_speed * std::abs(u(rng)));
+      Vec3 a(u(rng), u(rng), u(rng));
+      d.acceleration = a.normalized() * (0.8 * lim.max_acceleration * std::abs(u(rng)));
+      d.jerk = Vec3(u(rng), u(rng), u(rng)) * 3;
+      d.yaw = M_PI * u(rng);
+      d.yaw_rate = 0.8 * lim.max_yaw_rate * u(rng);
+      pl::SubjectPrediction<double> s;
+      s.position = d.position + Vec3(6 * u(rng), 6 * u(rng), 0);
+      s.position.z() = 1.0;
+      s.velocity = Vec3(u(rng), u(rng), 0).normalized() * (5 * std::abs(u(rng)));
+      pl::EscapeOutput<double> e;
+      const auto st = planner.plan(d, s, wanted, e);
+      if (st == pl::EscapeStatus::none_feasible) {
+        ++none;
+        continue;
+      }
+      (st == pl::EscapeStatus::found ? found : best)++;
+      if (!escape_ok(d, s, e, p, lim) && ++bad <= 3) std::printf("  case %d failed\n", i);
+    }
+    const long allocs = act::test::allocations() - a0;
+    std::printf("random: %d found, %d best effort, %d none feasible, %d bad, %ld allocations\n", found, best, none, bad, allocs);
+    ACT_CHECK(bad == 0);
+    ACT_CHECK(allocs == 0);
+    ACT_CHECK(found > n / 2);     // most situations have a way out
+    ACT_CHECK(none < n / 20);     // and almost all have some certified segment
+  }
+  return act::test::finish();
+}
