@@ -167,6 +167,19 @@ int main() {
     p = {};
     p.refinement.predictor.window = 0;
     ACT_CHECK_THROWS(cin::Cinematographer<double>{p}, act::InvalidParameter, "window");
+    // Cross-checks: viewpoints inside the sphere, a viewpoint pitch the gimbal cannot take.
+    p = {};
+    p.viewpoint.r0 = 1.5;  // < r_s = 2
+    ACT_CHECK_THROWS(cin::Cinematographer<double>{p}, act::InvalidParameter, "viewpoint.r0");
+    p = {};
+    p.gimbal_min_pitch = -0.5;  // the viewpoints look down to -45 deg = -0.785 rad
+    ACT_CHECK_THROWS(cin::Cinematographer<double>{p}, act::InvalidParameter, "viewpoint.min_pitch");
+    p = {};
+    p.escape.horizon = -1;
+    ACT_CHECK_THROWS(cin::Cinematographer<double>{p}, act::InvalidParameter, "escape.horizon");
+    cin::ActiveTrackParams<double> ap;
+    ap.ground_z = std::nan("");
+    ACT_CHECK_THROWS(cin::ActiveTrack<double>{ap}, act::InvalidParameter, "ground_z");
     // The defaults are the paper's.
     const cin::CinematographerParams<double> d;
     ACT_CHECK(d.camera_rate_hz == 25 && d.refinement.predictor.window == 15 && d.refinement.predictor.order == 5);
@@ -177,6 +190,58 @@ int main() {
     ACT_CHECK(d.viewpoint.min_height == 0.3 && d.planning.limits.max_speed == 1.5);
     ACT_CHECK(d.planning.limits.max_acceleration == 2.5 && d.planning.stretch_factor == 1.2);
     ACT_CHECK(d.planning.max_stretches == 5 && d.planning.safety_radius == 2);
+  }
+
+  // ---- Active Track before reset(): a reason, no segment; the height floor is above ground_z.
+  {
+    cin::ActiveTrackParams<double> ap;
+    ap.ground_z = 5;  // a terrace 5 m up; the subject stands on it
+    cin::ActiveTrack<double> at(ap);
+    act::planning::DroneState<double> drone;
+    drone.position = Vector3d(4, 0, 4.0);  // below the floor ground_z + min_height = 5.3
+    cin::ActiveTrackOutput<double> out;
+    auto P = t_pose(0, 0);
+    for (int j = 0; j < 13; ++j) P.positions(2, j) += 5;
+    at.update(0.0, P, drone, out);
+    ACT_CHECK(out.status == cin::ActiveTrackStatus::not_reset && !out.has_segment());
+    at.reset(drone, P, 0.0);  // the offset to keep is below the floor: the follow point is raised to it
+    at.update(0.04, P, drone, out);
+    ACT_CHECK(out.target.z() >= 5.3 - 1e-12);
+  }
+
+  // ---- a subject walking straight at ACT's drone at 2.5 m/s (faster than it can back away):
+  // the look-ahead escapes, flying the segments keeps the sphere, and none of it allocates.
+  {
+    cin::Cinematographer<double> c;
+    act::planning::DroneState<double> drone;
+    drone.position = Vector3d(4, 0, 2.45);
+    drone.yaw = kPi;
+    cin::CinematographerOutput<double> out;
+    act::planning::MinSnapSegment<double> flying;
+    double t0 = 0, min_d = 1e9;
+    bool have = false;
+    int escapes = 0;
+    const long before = act::test::allocations();
+    for (int k = 0; k < 100; ++k) {
+      const double t = k / 25.0;
+      if (have) drone = flying.state(t - t0);
+      const auto P = t_pose(2.5 * t, 0);
+      Vector3d centre = Vector3d::Zero();
+      act::centroid(P, centre);
+      min_d = std::min(min_d, (drone.position - centre).norm());
+      c.update(t, P, drone, out);
+      if (out.has_segment()) {
+        flying = out.segment;
+        t0 = t;
+        have = true;
+      }
+      escapes += out.status == cin::CinematographerStatus::escape ? 1 : 0;
+    }
+    const long during = act::test::allocations() - before;
+    std::printf("walker at 2.5 m/s: %d escape frames, min distance %.3f m\n", escapes, min_d);
+    ACT_CHECK(escapes > 0);
+    ACT_CHECK(min_d >= 2.0);
+    ACT_CHECK(during == 0);
   }
 
   // ---- no allocation per frame (ACT and Active Track), after construction.

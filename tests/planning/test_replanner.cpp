@@ -189,6 +189,35 @@ int main() {
                 exact_ok, exact_not_paper);
     ACT_CHECK(exact_ok >= paper_ok);
   }
+  // update_fallback(in, primary) gives what update() gives with the fallback, without
+  // re-running the primary policy: same status and segment, fewer checks.
+  {
+    testing::RandomCases cases(11);
+    ReplanParameters<double> none_p, both_p;
+    both_p.fallback = Fallback::natural_then_brake;
+    const Replanner<double> primary(none_p), full(both_p);
+    long compared = 0, mismatches = 0, fewer = 0;
+    for (int i = 0; i < 2000; ++i) {
+      const ReplanInput<double> in = cases.next();
+      ReplanOutput<double> a, b, c;
+      const PlanStatus s0 = primary.update(in, a);
+      if (has_segment(s0)) continue;
+      const PlanStatus s1 = full.update(in, b);
+      const PlanStatus s2 = full.update_fallback(in, s0, c);
+      ++compared;
+      bool same = s1 == s2;
+      if (same && has_segment(s1))
+        for (int ax = 0; ax < 4; ++ax)
+          for (int j = 0; j < 8; ++j) same = same && b.segment.axis(ax).c[j] == c.segment.axis(ax).c[j];
+      mismatches += same ? 0 : 1;
+      fewer += c.checks < b.checks ? 1 : 0;
+    }
+    std::printf("update_fallback: %ld failing cases compared, %ld mismatches, %ld with fewer checks\n", compared,
+                mismatches, fewer);
+    ACT_CHECK(compared > 100);
+    ACT_CHECK(mismatches == 0);
+    ACT_CHECK(fewer > compared / 2);
+  }
   // No allocation in the per-frame path, for every policy and fallback.
   {
     std::vector<ReplanInput<double>> ins;
