@@ -63,11 +63,12 @@ struct Options {
   bool hold_replan = true;
   bool retreat = true;
   bool escape = true;
+  std::string heading = "paper";
   double escape_horizon = 2.0, escape_margin = 0.5;
   // Planning (Sec. IV.B)
   double vmax = 1.5, amax = 2.5, max_yaw_rate_deg = 1.5 / kDeg, stretch = 1.2, safety_radius = 2;
   int retries = 5;
-  std::string timing = "paper", fallback = "none", end = "rest";
+  std::string timing = "paper", fallback = "none", end = "rest", yaw_timing = "shared";
   // Simulation
   double start_distance = 4, start_height = 1.5, start_bearing_deg = 0, lag = 0, fov_deg = 94;
   int substeps = 10;
@@ -125,6 +126,7 @@ act::cinematographer::CinematographerParams<double> act_params(const Options& o)
   p.replan_held_views = o.hold_replan;
   p.retreat_on_rejection = o.retreat;
   p.escape_on_danger = o.escape;
+  p.heading = o.heading == "face-subject" ? act::cinematographer::Heading::face_subject : act::cinematographer::Heading::paper;
   p.escape.horizon = o.escape_horizon;
   p.escape.margin = o.escape_margin;
   return p;
@@ -144,6 +146,7 @@ act::planning::ReplanParameters<double> plan_params(const Options& o) {
                : o.fallback == "both"   ? act::planning::Fallback::natural_then_brake
                                         : act::planning::Fallback::none;
   p.end = o.end == "natural" ? act::planning::EndCondition::natural : act::planning::EndCondition::rest;
+  p.yaw_timing = o.yaw_timing == "own" ? act::planning::YawTiming::own : act::planning::YawTiming::shared;
   return p;
 }
 
@@ -192,6 +195,7 @@ ClipResult run_system(const std::string& sys, const act::sim::ClipReplay& clip, 
       pk.replan_held_views = p.replan_held_views;
       pk.retreat_on_rejection = p.retreat_on_rejection;
       pk.escape_on_danger = p.escape_on_danger;
+      pk.heading = p.heading;
       pk.escape = p.escape;
       act::sim::ActSystem<act::KalmanRefiner<double>> s(pk);
       return act::sim::simulate<act::sim::Segment>(clip, s, perception, sp, name, sys);
@@ -358,6 +362,10 @@ int main(int argc, char** argv) {
                                        "r_s + margin of the subject's predicted centre within the horizon, fly an escape "
                                        "segment instead; false = the paper's per-segment check only.")
       ->capture_default_str()->group(g_vp);
+  app.add_option("--heading", o.heading, "ACT's body yaw: paper (to the viewpoint's yaw over the segment's time) or "
+                                         "face-subject (to the subject's bearing over the yaw's own time: the body-fixed "
+                                         "stereo rig keeps the subject in view).")
+      ->check(CLI::IsMember({"paper", "face-subject"}))->capture_default_str()->group(g_vp);
   app.add_option("--escape-horizon", o.escape_horizon, "Look-ahead horizon of --escape (s).")->capture_default_str()->group(g_vp);
   app.add_option("--escape-margin", o.escape_margin, "Margin over r_s that --escape keeps (m).")->capture_default_str()->group(g_vp);
 
@@ -375,6 +383,9 @@ int main(int argc, char** argv) {
       ->capture_default_str()->group(g_pl);
   app.add_option("--fallback", o.fallback, "When planning fails: none (the paper), natural, brake or both.")
       ->capture_default_str()->group(g_pl);
+  app.add_option("--yaw-timing", o.yaw_timing, "shared (the paper: yaw over the segment's T) or own (yaw over its own "
+                                               "trapezoidal time, then held: the body-fixed stereo rig keeps facing the subject).")
+      ->check(CLI::IsMember({"shared", "own"}))->capture_default_str()->group(g_pl);
   app.add_option("--end", o.end, "End condition of each segment: rest or natural.")->capture_default_str()->group(g_pl);
   CLI11_PARSE(app, argc, argv);
 

@@ -87,6 +87,24 @@ int main() {
     ACT_CHECK(P.summary.min_distance_m < 2.0);
   }
 
+  // Heading face_subject (act's): the body-fixed camera keeps the walker of 120_09 in frame,
+  // where the paper's heading (yaw dragged out over long segments) loses it in a quarter of
+  // the frames; every invariant still holds.
+  {
+    const sim::ClipReplay clip(act::mocap::resample(act::mocap::load_clip(dir / "120_09.amc"), 25.0));
+    sim::ActSystem<> paper_heading;
+    const auto P = sim::simulate<sim::Segment>(clip, paper_heading, perfect, sp, "120_09", "act");
+    act::cinematographer::CinematographerParams<double> fp;
+    fp.heading = act::cinematographer::Heading::face_subject;
+    sim::ActSystem<> facing(fp);
+    const auto F = sim::simulate<sim::Segment>(clip, facing, perfect, sp, "120_09", "act face_subject");
+    check_invariants(F, clip.size());
+    std::printf("120_09 in frame: paper heading %.1f%%, face_subject %.1f%%\n", 100 * P.summary.fraction_in_frame,
+                100 * F.summary.fraction_in_frame);
+    ACT_CHECK(F.summary.fraction_in_frame >= 0.95);
+    ACT_CHECK(F.summary.fraction_in_frame > P.summary.fraction_in_frame + 0.1);
+  }
+
   // Faulty perception: 20% joints missing, 10% frames lost (all NaN), 5% joints NaN but flagged valid.
   {
     const sim::ClipReplay clip(act::mocap::resample(act::mocap::load_clip(dir / "120_11.amc"), 25.0));

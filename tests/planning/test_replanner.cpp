@@ -189,6 +189,45 @@ int main() {
                 exact_ok, exact_not_paper);
     ACT_CHECK(exact_ok >= paper_ok);
   }
+  // Own yaw timing: the yaw reaches its target within its own trapezoidal time and holds; the
+  // position axes are those of the shared timing; the start state (yaw included) is kept.
+  {
+    ReplanParameters<double> shared_p, own_p;
+    own_p.yaw_timing = YawTiming::own;
+    const Replanner<double> shared(shared_p), own(own_p);
+    ReplanInput<double> in = far_subject_input();
+    in.start.yaw = 0.3;
+    in.start.yaw_rate = 0.4;
+    in.start.yaw_acceleration = -0.5;
+    in.start.yaw_jerk = 1.0;
+    in.target_position = V3(6, 2, 3);  // a long move: T of several seconds
+    in.target_yaw = 1.2;
+    ReplanOutput<double> a, b;
+    ACT_CHECK(has_segment(shared.update(in, a)));
+    ACT_CHECK(has_segment(own.update(in, b)));
+    const double T = b.segment.duration(), Ty = b.segment.yaw_duration();
+    std::printf("own yaw timing: T %.3f s (shared %.3f s), T_yaw %.3f s\n", T, a.segment.duration(), Ty);
+    ACT_CHECK(Ty < 0.6 * T);
+    ACT_CHECK_NEAR(T, a.segment.duration(), 1e-12);
+    for (int ax = 0; ax < 3; ++ax)
+      for (int j = 0; j < 8; ++j) ACT_CHECK_NEAR(b.segment.axis(ax).c[j], a.segment.axis(ax).c[j], 1e-12);
+    const auto s0 = b.segment.state(0);
+    ACT_CHECK_NEAR(s0.yaw, 0.3, 1e-12);
+    ACT_CHECK_NEAR(s0.yaw_rate, 0.4, 1e-12);
+    ACT_CHECK_NEAR(s0.yaw_acceleration, -0.5, 1e-12);
+    ACT_CHECK_NEAR(s0.yaw_jerk, 1.0, 1e-9);
+    ACT_CHECK_NEAR(b.segment.yaw(Ty), 1.2, 1e-12);
+    ACT_CHECK_NEAR(b.segment.yaw(0.5 * (Ty + T)), 1.2, 1e-12);  // held after T_yaw
+    ACT_CHECK_NEAR(b.segment.yaw_rate(Ty), 0.0, 1e-12);
+    double max_rate = 0;
+    for (int k = 0; k <= 4000; ++k) max_rate = std::max(max_rate, std::abs(b.segment.yaw_rate(T * k / 4000.0)));
+    ACT_CHECK(max_rate <= own_p.limits.max_yaw_rate * (1 + 1e-9));
+    // At the shared timing the yaw is still far from its target when the own one has arrived.
+    ACT_CHECK(std::abs(a.segment.yaw(Ty) - 1.2) > 0.2);
+    ReplanParameters<double> bad = own_p;
+    bad.timing = TimingPolicy::minimal_time;
+    ACT_CHECK_THROWS(Replanner<double>{bad}, act::InvalidParameter, "yaw_timing");
+  }
   // update_fallback(in, primary) gives what update() gives with the fallback, without
   // re-running the primary policy: same status and segment, fewer checks.
   {

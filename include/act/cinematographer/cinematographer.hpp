@@ -55,6 +55,16 @@
 
 namespace act::cinematographer {
 
+/// Where the drone's body points (the yaw axis of each segment).
+enum class Heading : std::uint8_t {
+  paper,         ///< to the viewpoint's yaw, over the segment's T (Sec. IV.B: one segment in x, y, z, yaw)
+  face_subject,  ///< act's: to the bearing of the predicted subject from the drone, over the yaw's own
+                 ///< trapezoidal time (planning::YawTiming::own): a body-fixed camera (the stereo rig)
+                 ///< keeps the subject in view while a long position segment is flown
+};
+
+constexpr std::string_view to_string(Heading h) noexcept { return h == Heading::paper ? "paper" : "face_subject"; }
+
 /// Every parameter of the loop, defaulting to the paper's values.
 template <typename Scalar = double, typename RefinerParams = PolynomialRefinerParams>
 struct CinematographerParams {
@@ -66,6 +76,7 @@ struct CinematographerParams {
   /// Sec. IV.B: vmax 1.5 m/s, amax 2.5 m/s^2, T stretched x1.2 at most 5 times, safety radius 2 m, min-snap (k = 4).
   planning::ReplanParameters<Scalar> planning{};
   bool replan_held_views = true;        ///< re-plan to a held (gated / degenerate) view; false: keep flying
+  Heading heading = Heading::paper;     ///< the body's yaw; face_subject overrides planning.yaw_timing (own)
   /// When the segment to the viewpoint is rejected (limits after the stretches, or the safety
   /// sphere), re-plan once to the "retreat" viewpoint: the current bearing from the subject at
   /// the same radius (within the pitch and height limits). Not in the paper, whose answer is
@@ -87,6 +98,9 @@ struct CinematographerParams {
     viewpoint.validate();
     planning.validate();
     escape.validate();
+    if (heading == Heading::face_subject &&
+        (planning.timing != planning::TimingPolicy::paper_stretch || planning.end != planning::EndCondition::rest))
+      throw InvalidParameter("heading", "face_subject needs the paper_stretch timing and the rest end condition");
     if (!(viewpoint.r0 > planning.safety_radius))
       throw InvalidParameter("viewpoint.r0", "must be > planning.safety_radius: every viewpoint would be inside the sphere");
     if (!(viewpoint.min_pitch >= gimbal_min_pitch && viewpoint.max_pitch <= gimbal_max_pitch))
@@ -181,8 +195,8 @@ class Cinematographer {
       : p_((p.validate(), p)),
         refiner_(p.refinement),
         selector_(p.viewpoint),
-        planner_(without_fallback(p.planning)),
-        fallback_planner_(p.planning),
+        planner_(without_fallback(with_heading(p.planning, p.heading))),
+        fallback_planner_(with_heading(p.planning, p.heading)),
         guard_(escape_parameters(p), p.planning.limits, p.planning.safety_radius, p.planning.certify_depth) {}
 
   const Params& params() const noexcept { return p_; }
@@ -311,7 +325,7 @@ class Cinematographer {
     planning::ReplanInput<Scalar> in;
     in.start = drone;
     in.target_position = out.viewpoint.position;
-    in.target_yaw = out.viewpoint.yaw;
+    in.target_yaw = target_yaw(out.viewpoint.yaw, drone.position, centre_next);
     in.subject.position = centre_now;
     in.subject.velocity = v;
     in.subject.acceleration.setZero();
@@ -339,7 +353,7 @@ class Cinematographer {
                                                                     out.viewpoint.radius, az, p_.viewpoint, pc, hc);
         planning::ReplanInput<Scalar> back = in;
         back.target_position = centre_next + out.viewpoint.radius * dir;
-        back.target_yaw = std::atan2(-dir.y(), -dir.x());
+        back.target_yaw = target_yaw(std::atan2(-dir.y(), -dir.x()), drone.position, centre_next);
         out.retreat_status = planner_.update(back, plan_);
         if (planning::has_segment(out.retreat_status)) {
           out.target = back.target_position;
@@ -370,9 +384,21 @@ class Cinematographer {
     aim_gimbal(drone.position + drone.velocity * dt, centre_next, out);
   }
 
+  static planning::ReplanParameters<Scalar> with_heading(planning::ReplanParameters<Scalar> p, Heading h) noexcept {
+    if (h == Heading::face_subject) p.yaw_timing = planning::YawTiming::own;
+    return p;
+  }
   static planning::ReplanParameters<Scalar> without_fallback(planning::ReplanParameters<Scalar> p) noexcept {
     p.fallback = planning::Fallback::none;
     return p;
+  }
+
+  /// The target yaw for a segment to `target`: the viewpoint's (paper) or the bearing of the
+  /// predicted subject from the drone now (face_subject; reached within T_yaw, re-aimed every frame).
+  Scalar target_yaw(Scalar view_yaw, const Vec3& drone, const Vec3& subject) const noexcept {
+    if (p_.heading == Heading::paper) return view_yaw;
+    const Vec3 b = subject - drone;
+    return b.head(2).norm() > Scalar(1e-6) ? std::atan2(b.y(), b.x()) : view_yaw;
   }
 
   void aim_gimbal(const Vec3& camera, const Vec3& centre, Output& out) noexcept {

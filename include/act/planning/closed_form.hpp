@@ -69,14 +69,19 @@ class MinSnapFamily {
   }
 
   /// The segment of duration T (T > 0).
-  MinSnapSegment<S> at(S T) const noexcept {
-    const Eigen::Matrix<S, 4, 1> powers(S(1), T, T * T, T * T * T);
+  MinSnapSegment<S> at(S T) const noexcept { return at(T, T); }
+  /// The segment of duration T whose yaw takes T_yaw (0 < T_yaw <= T) and then holds: the
+  /// yaw axis is the same family's minimiser over its own duration. Only meaningful with the
+  /// rest end condition (a yaw that holds after T_yaw must arrive at rest).
+  MinSnapSegment<S> at(S T, S T_yaw) const noexcept {
     std::array<Polynomial<S, 7>, 4> axes;
     for (int a = 0; a < 4; ++a) {
+      const S Ta = a == axis_yaw ? T_yaw : T;
+      const Eigen::Matrix<S, 4, 1> powers(S(1), Ta, Ta * Ta, Ta * Ta * Ta);
       const Eigen::Matrix<S, 8, 1> c = K_[a] * powers;
       for (int j = 0; j < 8; ++j) axes[a].c[j] = c[j];
     }
-    return MinSnapSegment<S>(axes, T);
+    return MinSnapSegment<S>(axes, T, T_yaw);
   }
 
   const CubicsInT& cubics_in_T(int axis) const noexcept { return K_[axis]; }

@@ -136,7 +136,8 @@ CheckResult<S> check_dynamics(const MinSnapSegment<S>& seg, const DynamicLimits<
   }
   if (std::isfinite(lim.max_yaw_rate)) {
     const Bernstein<S, 6> w = bernstein_derivative<S, 7>(b[axis_yaw]);
-    const S l = lim.max_yaw_rate * T;
+    const S Ty = seg.yaw_duration();  // the yaw's own time scale (== T unless YawTiming::own)
+    const S l = lim.max_yaw_rate * Ty;
     for (int sign = -1; sign <= 1; sign += 2) {
       Bernstein<S, 6> g;
       for (int i = 0; i <= 6; ++i) g[i] = l + S(sign) * w[i];
@@ -146,7 +147,7 @@ CheckResult<S> check_dynamics(const MinSnapSegment<S>& seg, const DynamicLimits<
         CheckResult<S> r;
         r.violation = Violation::yaw_rate;
         r.undecided = c == SignCertificate::undecided;
-        r.time = tau * T;
+        r.time = tau * Ty;
         return r;
       }
     }

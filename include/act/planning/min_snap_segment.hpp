@@ -5,6 +5,8 @@
 // squared k-th derivative, k = 4 here); the coefficients are in metres (radians for yaw),
 // so the physical derivatives are f^(d)(t) = T^-d d^d f / dtau^d. Yaw is stored unwrapped:
 // it is continuous through +-pi and yaw() may leave (-pi, pi]; use yaw_wrapped() to display.
+// Yaw may have its own duration T_yaw <= T (act's YawTiming::own, replanner.hpp): its
+// polynomial is then in tau_yaw = t / T_yaw and it holds its end value (at rest) after T_yaw.
 #pragma once
 
 #include <act/core/frames.hpp>
@@ -26,19 +28,28 @@ class MinSnapSegment {
   using AxisPolynomial = Polynomial<S, degree>;
 
   MinSnapSegment() = default;
-  MinSnapSegment(const std::array<AxisPolynomial, 4>& axes, S duration) noexcept : axes_(axes), duration_(duration) {}
+  MinSnapSegment(const std::array<AxisPolynomial, 4>& axes, S duration) noexcept
+      : axes_(axes), duration_(duration), yaw_duration_(duration) {}
+  /// With a yaw duration of its own (0 < yaw_duration <= duration; the yaw must end at rest).
+  MinSnapSegment(const std::array<AxisPolynomial, 4>& axes, S duration, S yaw_duration) noexcept
+      : axes_(axes), duration_(duration), yaw_duration_(yaw_duration) {}
 
   /// Segment duration T in seconds.
   S duration() const noexcept { return duration_; }
-  /// Axis polynomial in normalised time tau = t / T.
+  /// Duration of the yaw motion (== duration() unless the yaw has its own timing), s.
+  S yaw_duration() const noexcept { return yaw_duration_; }
+  /// Duration of axis a (x, y, z: duration(); yaw: yaw_duration()).
+  S axis_duration(int a) const noexcept { return a == axis_yaw ? yaw_duration_ : duration_; }
+  /// Axis polynomial in normalised time tau = t / axis_duration(a).
   const AxisPolynomial& axis(int a) const noexcept { return axes_[a]; }
   AxisPolynomial& axis(int a) noexcept { return axes_[a]; }
 
-  /// The order-th time derivative of axis a at time t (t is clamped to [0, T]).
+  /// The order-th time derivative of axis a at time t (t is clamped to [0, axis_duration(a)]).
   S derivative(int a, S t, int order) const noexcept {
-    const S tau = normalised(t);
+    const S Ta = axis_duration(a);
+    const S tau = Ta > S(0) ? std::clamp(t / Ta, S(0), S(1)) : S(0);
     S scale = S(1);
-    for (int i = 0; i < order; ++i) scale /= duration_;
+    for (int i = 0; i < order; ++i) scale /= Ta;
     return axes_[a].derivative(tau, order) * scale;
   }
 
@@ -80,18 +91,18 @@ class MinSnapSegment {
     for (int i = 4; i <= degree; ++i)
       for (int j = 4; j <= degree; ++j) J += f[i] * f[j] / S(i + j - 7) * axes_[a].c[i] * axes_[a].c[j];
     S T7 = S(1);
-    for (int i = 0; i < 7; ++i) T7 *= duration_;
+    for (int i = 0; i < 7; ++i) T7 *= axis_duration(a);
     return J / T7;
   }
 
  private:
-  S normalised(S t) const noexcept { return duration_ > S(0) ? std::clamp(t / duration_, S(0), S(1)) : S(0); }
   Vec3<S> vec(S t, int order) const noexcept {
     return {derivative(axis_x, t, order), derivative(axis_y, t, order), derivative(axis_z, t, order)};
   }
 
   std::array<AxisPolynomial, 4> axes_{};
   S duration_ = S(0);
+  S yaw_duration_ = S(0);
 };
 
 }  // namespace act::planning

@@ -40,6 +40,11 @@ namespace act::planning {
 
 enum class TimingPolicy : unsigned char { paper_stretch, minimal_time };
 enum class Fallback : unsigned char { none, natural_end, brake, natural_then_brake };
+/// shared: yaw moves over the segment's T with x, y, z (the paper's one segment in x, y, z,
+/// yaw). own: yaw takes its own trapezoidal time T_yaw (stretched with T, never longer) and
+/// then holds, so the heading is not dragged out by a long position segment: a camera fixed
+/// to the body (the stereo rig) keeps facing the subject. Paper policy, rest end only.
+enum class YawTiming : unsigned char { shared, own };
 
 /// Result of Replanner::update. The ok_* values carry a new segment; the others do not.
 enum class PlanStatus : unsigned char {
@@ -70,6 +75,7 @@ inline const char* to_string(PlanStatus s) noexcept {
   }
   return "?";
 }
+inline const char* to_string(YawTiming y) noexcept { return y == YawTiming::shared ? "shared" : "own"; }
 inline const char* to_string(TimingPolicy p) noexcept {
   return p == TimingPolicy::paper_stretch ? "paper_stretch" : "minimal_time";
 }
@@ -94,6 +100,7 @@ struct ReplanParameters {
   S safety_radius = S(2);             ///< r_s, m
   EndCondition end = EndCondition::rest;
   TimingPolicy timing = TimingPolicy::paper_stretch;
+  YawTiming yaw_timing = YawTiming::shared;  ///< shared = the paper
   Fallback fallback = Fallback::none;  ///< none = the paper
   S stretch_factor = S(1.2);
   int max_stretches = 5;
@@ -113,6 +120,8 @@ struct ReplanParameters {
     if (!(safety_radius >= S(0)) || !std::isfinite(safety_radius))
       throw InvalidParameter("safety_radius", "must be finite and >= 0");
     if (end == EndCondition::brake) throw InvalidParameter("end", "brake is a fallback, not an end condition");
+    if (yaw_timing == YawTiming::own && (timing != TimingPolicy::paper_stretch || end != EndCondition::rest))
+      throw InvalidParameter("yaw_timing", "own yaw timing needs the paper_stretch policy and the rest end condition");
     if (!(stretch_factor > S(1)) || !std::isfinite(stretch_factor))
       throw InvalidParameter("stretch_factor", "must be finite and > 1");
     if (max_stretches < 0 || max_stretches > 100) throw InvalidParameter("max_stretches", "must be in [0, 100]");
@@ -158,6 +167,12 @@ class Replanner {
 
   /// T0 of Sec. IV.B: trapezoidal profile over the straight-line length (and over the
   /// shortest yaw angle), never below min_duration.
+  /// The yaw's share of T0: trapezoidal time of the shortest yaw angle, >= min_duration.
+  S yaw_duration(const ReplanInput<S>& in) const noexcept {
+    const S dyaw = std::abs(frames::wrap_angle(in.target_yaw - in.start.yaw));
+    return std::max(trapezoidal_time(dyaw, p_.limits.max_yaw_rate, p_.limits.max_yaw_acceleration), p_.min_duration);
+  }
+
   S initial_duration(const ReplanInput<S>& in) const noexcept {
     const S d = (in.target_position - in.start.position).norm();
     const S dyaw = std::abs(frames::wrap_angle(in.target_yaw - in.start.yaw));
@@ -279,8 +294,11 @@ class Replanner {
       return PlanStatus::no_feasible_time;
     }
     S T = out.initial_duration;
+    // Own yaw timing: the yaw's trapezoidal time, stretched with T (T0 covers it, so T_yaw <= T).
+    const bool own_yaw = p_.yaw_timing == YawTiming::own && end == EndCondition::rest;
+    S T_yaw = own_yaw ? std::min(T, yaw_duration(in)) : T;
     for (int i = 0;; ++i) {
-      const MinSnapSegment<S> seg = fam.at(T);
+      const MinSnapSegment<S> seg = fam.at(T, T_yaw);
       ++out.checks;
       const CheckResult<S> c = check_dynamics(seg, p_.limits, p_.certify_depth);
       if (c.ok()) {
@@ -300,6 +318,7 @@ class Replanner {
         return PlanStatus::infeasible_after_retries;
       }
       T *= p_.stretch_factor;
+      T_yaw = own_yaw ? std::min(T, T_yaw * p_.stretch_factor) : T;
     }
   }
 
