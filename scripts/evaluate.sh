@@ -2,7 +2,7 @@
 # The paper's camera-planning evaluation (Sec. VI.B, Fig. 11 and 12) on the shared CMU clips:
 # ACT vs the Active Track baseline, slow and fast sets, then the figures copied into docs/.
 #   scripts/evaluate.sh [BUILD_DIR]      (default build/; needs ACT_MOCAP_DIR or ../shared/mocap/cmu)
-# Writes build/eval/{paper,stereo,side,pan,noretreat,135_06}/ (CSVs, JSON, plots) and docs/images/results-*.png.
+# Writes build/eval/{paper,stereo,side,pan,noretreat,stereo_fb,noescape,stereo_noescape,face,stereo_face,135_06}/ (CSVs, JSON, plots) and docs/images/results-*.png.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
@@ -26,6 +26,12 @@ mkdir -p docs/images "$out"
 "$sim" --set slow --set fast --out "$out/noretreat" --retreat false -q --no-plots | tee "$out/noretreat.txt"
 # 6. Stereo perception with the planner's fallbacks (free end, then brake) after the retreat.
 "$sim" --set slow --set fast --out "$out/stereo_fb" --perception stereo --fallback both -q --no-plots | tee "$out/stereo_fb.txt"
+# 8. Without act's look-ahead escape (the paper's per-segment safety check only), perfect and stereo perception.
+"$sim" --set slow --set fast --out "$out/noescape" --escape false -q --no-plots | tee "$out/noescape.txt"
+"$sim" --set slow --set fast --out "$out/stereo_noescape" --perception stereo --escape false -q --no-plots | tee "$out/stereo_noescape.txt"
+# 9. ACT's body facing the subject (yaw on its own time), perfect and stereo perception.
+"$sim" --set slow --set fast --out "$out/face" --heading face-subject -q --no-plots | tee "$out/face.txt"
+"$sim" --set slow --set fast --out "$out/stereo_face" --perception stereo --heading face-subject -q | tee "$out/stereo_face.txt"
 # 7. Footage and top view of the tai chi stand-in (135_06, the paper's Fig. 12 / 13 clip).
 "$sim" --clip 135_06 --video --gimbal-pan --out "$out/135_06" -q | tee "$out/135_06.txt"
 

@@ -3,6 +3,7 @@
 #pragma once
 #include <act/planning/bernstein.hpp>
 #include <act/planning/closed_form.hpp>
+#include <act/planning/escape.hpp>
 #include <act/planning/drone_state.hpp>
 #include <act/planning/feasibility.hpp>
 #include <act/planning/min_snap_kkt.hpp>
@@ -10,5 +11,6 @@
 #include <act/planning/minimal_time.hpp>
 #include <act/planning/polynomial.hpp>
 #include <act/planning/replanner.hpp>
+#include <act/planning/safety_guard.hpp>
 #include <act/planning/safety_sphere.hpp>
 #include <act/planning/trapezoidal_time.hpp>
