@@ -75,7 +75,7 @@ void drive(benchmark::State& st, Step&& step) {
 
 act::planning::DroneState<double> start_state() {
   double pitch = 0;
-  return act::sim::to_planning(act::sim::initial_state(clip().frames[0], {}, pitch));
+  return act::sim::initial_state(clip().frames[0], {}, pitch);
 }
 
 // The full ACT update.

@@ -199,6 +199,34 @@ int main() {
   ACT_CHECK(max_dv < 0.05 && max_da < 1.0);  // no jumps between samples 10 ms apart
   sp.tracking.lag_s = 0;
 
+  // The lag model's jerk and yaw jerk are the derivatives of its acceleration and yaw
+  // acceleration (what a re-plan from the flown state must start with to stay C^3): behind a
+  // reference turning at 1 rad/s and moving at 1 m/s from rest, compare with a central
+  // difference of the integrated state.
+  {
+    const sim::TrackingModel m{0.1, 1e-4};
+    auto ref = [](double t, sim::DroneState& r) {
+      r = sim::DroneState{};
+      r.position = Vector3d(0, t, 0);
+      r.velocity = Vector3d(0, 1, 0);
+      r.yaw = t;
+      r.yaw_rate = 1;
+    };
+    const double t0 = 0.05, h = 1e-4;
+    sim::DroneState a, b, c;
+    sim::advance_lagged(a, 0, t0 - h, m, ref);
+    b = a;
+    sim::advance_lagged(b, t0 - h, h, m, ref);
+    c = b;
+    sim::advance_lagged(c, t0, h, m, ref);
+    const double yaw_jerk_fd = (c.yaw_acceleration - a.yaw_acceleration) / (2 * h);
+    const double jerk_fd = (c.acceleration.y() - a.acceleration.y()) / (2 * h);
+    ACT_CHECK(std::abs(b.yaw_jerk) > 1.0);  // a real yaw jerk (the lag's response to the turn)
+    ACT_CHECK_REL(b.yaw_jerk, yaw_jerk_fd, 1e-4);
+    ACT_CHECK_REL(b.jerk.y(), jerk_fd, 1e-4);
+    ACT_CHECK_REL(b.yaw_jerk, b.jerk.y(), 1e-9);  // same law, same step input in yaw and y
+  }
+
   // ---- writers ----------------------------------------------------------------------
   const auto dir = std::filesystem::temp_directory_path() / "act_test_sim_core";
   sim::write_frames_csv(dir / "frames.csv", R.frames);

@@ -9,10 +9,18 @@
 // (stable: kv > tau kp; the same for yaw). p, v and a are integrated states (RK4 at a
 // fixed sub-step), so they stay continuous when the reference is replaced by a re-plan
 // that starts from them: every re-plan starts from the state actually flown, which then
-// differs from the reference it was tracking (that is the point of the option).
+// differs from the reference it was tracking (that is the point of the option). The jerk and
+// the yaw jerk of the flown state are the derivatives of the integrated accelerations (the
+// lag law at the end of the step), so a re-plan from it is fixed up to jerk in x, y, z and
+// yaw alike, as the planner's k = 4 segment requires (Sec. IV.B).
+//
+// The flown state is the planner's own start state type (act::planning::DroneState<double>):
+// one type, so nothing a segment carries (the yaw jerk) can be dropped between the flight and
+// the next re-plan.
 #pragma once
 
 #include <act/core/frames.hpp>
+#include <act/planning/drone_state.hpp>
 
 #include <Eigen/Core>
 
@@ -21,16 +29,9 @@
 
 namespace act::sim {
 
-/// What the drone is doing at one instant (the start state of every re-plan).
-struct DroneState {
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();      ///< m
-  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();      ///< m/s
-  Eigen::Vector3d acceleration = Eigen::Vector3d::Zero();  ///< m/s^2
-  Eigen::Vector3d jerk = Eigen::Vector3d::Zero();          ///< m/s^3
-  double yaw = 0;       ///< rad, ENU, continuous (not wrapped) along a flight
-  double yaw_rate = 0;  ///< rad/s
-  double yaw_acceleration = 0;  ///< rad/s^2
-};
+/// What the drone is doing at one instant (the start state of every re-plan): position and
+/// yaw with their first three derivatives, W frame.
+using DroneState = planning::DroneState<double>;
 
 /// How the autopilot follows the reference.
 struct TrackingModel {
@@ -81,6 +82,7 @@ void advance_lagged(DroneState& s, double t, double dt, const TrackingModel& m, 
   s.yaw = y(0);
   s.yaw_rate = y(1);
   s.yaw_acceleration = y(2);
+  s.yaw_jerk = dy(2);
 }
 
 }  // namespace act::sim

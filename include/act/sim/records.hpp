@@ -69,6 +69,11 @@ struct ClipSummary {
   double max_continuity_error_position = 0;      ///< |new segment(0) - flown state| at re-plans, m
   double max_continuity_error_velocity = 0;      ///< m/s
   double max_continuity_error_acceleration = 0;  ///< m/s^2
+  double max_continuity_error_jerk = 0;          ///< m/s^3
+  double max_continuity_error_yaw = 0;           ///< rad (unwrapped: the segment starts at the flown yaw itself)
+  double max_continuity_error_yaw_rate = 0;      ///< rad/s
+  double max_continuity_error_yaw_acceleration = 0;  ///< rad/s^2
+  double max_continuity_error_yaw_jerk = 0;      ///< rad/s^3
   double path_length_m = 0;
   std::map<std::string, long> status_counts;  ///< frames per status code
   double wall_time_s = 0;                      ///< simulation time without video

@@ -6,7 +6,8 @@
 //   2. the perception model turns the true pose into the measured one;
 //   3. the system decides (its re-plan starts from the flown state of step 1);
 //   4. a new segment replaces the old one at t_k; the simulator measures how far its
-//      start is from the flown state (continuity, must be ~0: the planner fixes the start);
+//      start is from the flown state, up to jerk and yaw jerk (continuity, must be ~0: the
+//      planner fixes the start);
 //   5. the drone flies until t_{k+1}, sampled `substeps` times, and every sample is
 //      checked against the limits and the subject's clearance (the subject between two
 //      frames is the linear interpolation of the clip).
@@ -257,6 +258,12 @@ ClipResult simulate(const ClipReplay& clip, System& system, PerceptionModel& per
       S.max_continuity_error_velocity = std::max(S.max_continuity_error_velocity, (s0.velocity - start.velocity).norm());
       S.max_continuity_error_acceleration =
           std::max(S.max_continuity_error_acceleration, (s0.acceleration - start.acceleration).norm());
+      S.max_continuity_error_jerk = std::max(S.max_continuity_error_jerk, (s0.jerk - start.jerk).norm());
+      S.max_continuity_error_yaw = std::max(S.max_continuity_error_yaw, std::abs(s0.yaw - start.yaw));
+      S.max_continuity_error_yaw_rate = std::max(S.max_continuity_error_yaw_rate, std::abs(s0.yaw_rate - start.yaw_rate));
+      S.max_continuity_error_yaw_acceleration =
+          std::max(S.max_continuity_error_yaw_acceleration, std::abs(s0.yaw_acceleration - start.yaw_acceleration));
+      S.max_continuity_error_yaw_jerk = std::max(S.max_continuity_error_yaw_jerk, std::abs(s0.yaw_jerk - start.yaw_jerk));
     }
     R.frames.push_back(fr);
 

@@ -16,37 +16,12 @@ namespace act::sim {
 
 using Segment = planning::MinSnapSegment<double>;
 
-/// The simulator's flown state <-> the planner's start state (same fields; the simulator's
-/// lag model has no yaw jerk, which starts at 0).
-inline planning::DroneState<double> to_planning(const DroneState& s) noexcept {
-  planning::DroneState<double> p;
-  p.position = s.position;
-  p.velocity = s.velocity;
-  p.acceleration = s.acceleration;
-  p.jerk = s.jerk;
-  p.yaw = s.yaw;
-  p.yaw_rate = s.yaw_rate;
-  p.yaw_acceleration = s.yaw_acceleration;
-  return p;
-}
-inline DroneState from_planning(const planning::DroneState<double>& p) noexcept {
-  DroneState s;
-  s.position = p.position;
-  s.velocity = p.velocity;
-  s.acceleration = p.acceleration;
-  s.jerk = p.jerk;
-  s.yaw = p.yaw;
-  s.yaw_rate = p.yaw_rate;
-  s.yaw_acceleration = p.yaw_acceleration;
-  return s;
-}
-
 template <>
 struct PlanTraits<Segment> {
   static double duration(const Segment& s) { return s.duration(); }
   /// Past its end a segment holds its end state (clamped time): with the planner's default
   /// rest end condition that is hovering at the viewpoint.
-  static void sample(const Segment& s, double tau, DroneState& out) { out = from_planning(s.state(tau)); }
+  static void sample(const Segment& s, double tau, DroneState& out) { out = s.state(tau); }
 };
 
 namespace detail {
@@ -70,7 +45,7 @@ class ActSystem {
   void reset(const DroneState&, double gimbal_pitch) { core_.reset(gimbal_pitch); }
 
   SystemCommand<Segment> step(double t, const SkeletonFrame<double>& measured, const DroneState& now) {
-    core_.update(t, measured, to_planning(now), out_);
+    core_.update(t, measured, now, out_);
     SystemCommand<Segment> c;
     c.gimbal_pitch = out_.gimbal_pitch;
     c.gimbal_yaw = out_.gimbal_yaw;
@@ -103,10 +78,10 @@ class ActiveTrackSystem {
  public:
   explicit ActiveTrackSystem(const cinematographer::ActiveTrackParams<double>& p = {}) : core_(p) {}
   void set_first_pose(const SkeletonFrame<double>& f) { first_ = f; }
-  void reset(const DroneState& s, double gimbal_pitch) { core_.reset(to_planning(s), first_, gimbal_pitch); }
+  void reset(const DroneState& s, double gimbal_pitch) { core_.reset(s, first_, gimbal_pitch); }
 
   SystemCommand<Segment> step(double t, const SkeletonFrame<double>& measured, const DroneState& now) {
-    core_.update(t, measured, to_planning(now), out_);
+    core_.update(t, measured, now, out_);
     SystemCommand<Segment> c;
     c.gimbal_pitch = out_.gimbal_pitch;
     c.gimbal_yaw = out_.gimbal_yaw;

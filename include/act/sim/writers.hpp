@@ -164,6 +164,11 @@ inline void write_summary_json(std::ostream& os, const ClipSummary& s, const std
   field("max_continuity_error_position_m", s.max_continuity_error_position);
   field("max_continuity_error_velocity_mps", s.max_continuity_error_velocity);
   field("max_continuity_error_acceleration_mps2", s.max_continuity_error_acceleration);
+  field("max_continuity_error_jerk_mps3", s.max_continuity_error_jerk);
+  field("max_continuity_error_yaw_rad", s.max_continuity_error_yaw);
+  field("max_continuity_error_yaw_rate_radps", s.max_continuity_error_yaw_rate);
+  field("max_continuity_error_yaw_acceleration_radps2", s.max_continuity_error_yaw_acceleration);
+  field("max_continuity_error_yaw_jerk_radps3", s.max_continuity_error_yaw_jerk);
   field("path_length_m", s.path_length_m);
   field("wall_time_s", s.wall_time_s);
   os << in << "\"status_counts\": {";
