@@ -223,7 +223,7 @@ void render_video(const ClipRun& run, const act::sim::ClipReplay& clip, const st
                     std::isfinite(f.angle_to_best_view_deg)
                         ? (std::to_string(static_cast<int>(std::lround(f.angle_to_best_view_deg))) + " deg").c_str()
                         : "n/a");
-      act::render::Overlay ov{system_label(systems[s]) + "   " + run.name, l2, f.status};
+      act::render::Overlay ov{system_label(systems[s]) + "   " + run.name, l2, act::sim::to_string(f.status)};
       R.render(clip.frame(k), {f.position, f.camera_yaw, f.gimbal_pitch}, ov, views[s]);
     }
     act::render::compose_side_by_side(views, both);

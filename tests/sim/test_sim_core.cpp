@@ -6,6 +6,7 @@
 
 #include "check.hpp"
 
+#include <cstdint>
 #include <fstream>
 #include <sstream>
 
@@ -36,6 +37,10 @@ SkeletonFrame<double> person(double x0) {
   set(Joint::RightFoot, -0.15, 0.05);
   return f;
 }
+
+// The toy systems' status enum (a system reports its own enum; the simulator names it).
+enum class ToyStatus : std::uint8_t { ok };
+constexpr std::string_view to_string(ToyStatus) noexcept { return "ok"; }
 
 // Toy plan: constant velocity from a start state (what an ideal planner would never do,
 // but its sampling is exact and known).
@@ -70,7 +75,7 @@ struct ToySystem {
     sim::SystemCommand<LinePlan> c;
     c.plan = &plan;
     c.gimbal_pitch = -0.3;
-    c.status = "ok";
+    c.status = sim::status_code(ToyStatus::ok);
     return c;
   }
 };
@@ -179,7 +184,7 @@ int main() {
         c.plan = &plan;
         sent = true;
       }
-      c.status = "ok";
+      c.status = sim::status_code(ToyStatus::ok);
       return c;
     }
   } once;

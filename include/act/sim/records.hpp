@@ -2,6 +2,7 @@
 #pragma once
 
 #include <act/sim/metrics.hpp>
+#include <act/sim/status_code.hpp>
 
 #include <Eigen/Core>
 
@@ -34,7 +35,7 @@ struct FrameRecord {
   double nearest_joint_m = kNaN;         ///< camera to the nearest true joint
   int measured_joints = 0;               ///< valid joints the perception model delivered
   bool replanned = false;                ///< the system handed over a new segment at t
-  std::string status;                    ///< the system's status code at t (to_string of its enum)
+  StatusCode status;                     ///< what the system decided at t and why (to_string for the text)
   int retries = 0;                       ///< time stretches the planner needed (Sec. IV.B)
   Eigen::Vector3d target = Eigen::Vector3d::Constant(kNaN);  ///< the viewpoint aimed at (NaN: none)
 };
@@ -75,7 +76,7 @@ struct ClipSummary {
   double max_continuity_error_yaw_acceleration = 0;  ///< rad/s^2
   double max_continuity_error_yaw_jerk = 0;      ///< rad/s^3
   double path_length_m = 0;
-  std::map<std::string, long> status_counts;  ///< frames per status code
+  std::map<std::string, long> status_counts;  ///< frames per status text (to_string of FrameRecord::status)
   double wall_time_s = 0;                      ///< simulation time without video
 };
 

@@ -29,12 +29,14 @@
 #include <act/sim/metrics.hpp>
 #include <act/sim/perception_model.hpp>
 #include <act/sim/records.hpp>
+#include <act/sim/status_code.hpp>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace act::sim {
@@ -52,7 +54,7 @@ struct SystemCommand {
   const Plan* plan = nullptr;  ///< new segment starting now; nullptr: keep flying the current one
   double gimbal_pitch = 0;     ///< rad, up positive, held until the next frame
   double gimbal_yaw = kNaN;    ///< rad, ENU pan of a 3-axis gimbal (used with SimParams::gimbal_pan)
-  std::string_view status;     ///< the system's status code (to_string of its enum)
+  StatusCode status{};         ///< what the system decided and why (status_code(enum[, reason]))
   int retries = 0;
   Eigen::Vector3d target = Eigen::Vector3d::Constant(kNaN);
 };
@@ -240,10 +242,9 @@ ClipResult simulate(const ClipReplay& clip, System& system, PerceptionModel& per
     DroneState start = state;
     if (p.replan_from_reference && p.tracking.lag_s > 0) reference(t, start);
     const SystemCommand<Plan> cmd = system.step(t, measured, start);
-    fr.status = std::string(cmd.status);
+    fr.status = cmd.status;
     fr.retries = cmd.retries;
     fr.target = cmd.target;
-    ++S.status_counts[fr.status];
     gimbal = cmd.gimbal_pitch;
     if (std::isfinite(cmd.gimbal_yaw)) pan = cmd.gimbal_yaw;
     if (cmd.plan != nullptr) {
@@ -279,6 +280,14 @@ ClipResult simulate(const ClipReplay& clip, System& system, PerceptionModel& per
   }
 
   S.frames = static_cast<long>(R.frames.size());
+  // Frames per status text: the distinct codes first (a handful), then each named once.
+  std::vector<std::pair<StatusCode, long>> codes;
+  for (const FrameRecord& f : R.frames) {
+    auto it = std::find_if(codes.begin(), codes.end(), [&](const auto& c) { return c.first == f.status; });
+    if (it == codes.end()) codes.emplace_back(f.status, 1);
+    else ++it->second;
+  }
+  for (const auto& [code, n] : codes) S.status_counts[to_string(code)] += n;
   S.duration_s = clip.duration();
   if (!angles.empty()) {
     double sum = 0;

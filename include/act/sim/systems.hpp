@@ -1,8 +1,9 @@
 // act/sim/systems.hpp: the two camera systems compared by the simulator, behind its
 // System interface (simulator.hpp): ACT (act::cinematographer::Cinematographer) and the
 // Active Track baseline (act::cinematographer::ActiveTrack). Both fly
-// act::planning::MinSnapSegment<double>. The status string of each frame names the
-// system's decision and, where one exists, the reason underneath it, e.g.
+// act::planning::MinSnapSegment<double>. The status of each frame (status_code.hpp: the
+// enums themselves, no text per frame) is the system's decision and, where one exists, the
+// reason underneath it; as text, e.g.
 //   "new_view", "held_view(gated_ambiguous)", "plan_rejected(enters_safety_sphere)".
 #pragma once
 
@@ -10,7 +11,6 @@
 #include <act/cinematographer/cinematographer.hpp>
 #include <act/sim/simulator.hpp>
 
-#include <string>
 
 namespace act::sim {
 
@@ -23,17 +23,6 @@ struct PlanTraits<Segment> {
   /// rest end condition that is hovering at the viewpoint.
   static void sample(const Segment& s, double tau, DroneState& out) { out = s.state(tau); }
 };
-
-namespace detail {
-inline std::string_view view_reason(viewpoint::ViewpointStatus s) noexcept {
-  switch (s) {
-    case viewpoint::ViewpointStatus::gated_ambiguous: return "gated_ambiguous";
-    case viewpoint::ViewpointStatus::degenerate_pose: return "degenerate_pose";
-    case viewpoint::ViewpointStatus::invalid_input: return "invalid_input";
-    default: return "";
-  }
-}
-}  // namespace detail
 
 /// ACT in the simulator.
 template <typename Refiner = PolynomialRefiner<double>>
@@ -51,13 +40,14 @@ class ActSystem {
     c.gimbal_yaw = out_.gimbal_yaw;
     c.retries = out_.retries;
     using S = cinematographer::CinematographerStatus;
-    status_ = std::string(cinematographer::to_string(out_.status));
+    const bool stretched = out_.has_segment() && out_.plan_status == planning::PlanStatus::ok_after_stretch;
     if (out_.status == S::held_view || out_.status == S::view_skipped)
-      status_ += "(" + std::string(detail::view_reason(out_.view_status)) + ")";
-    if (out_.status == S::plan_rejected || out_.status == S::retreat || out_.status == S::fallback)
-      status_ += "(" + std::string(planning::to_string(out_.plan_status)) + ")";
-    if (out_.has_segment() && out_.plan_status == planning::PlanStatus::ok_after_stretch) status_ += "(stretched)";
-    c.status = status_;
+      c.status = status_code(out_.status, out_.view_status);
+    else if (out_.status == S::plan_rejected || out_.status == S::retreat || out_.status == S::fallback)
+      c.status = status_code(out_.status, out_.plan_status);
+    else
+      c.status = status_code(out_.status);
+    c.status.stretched = stretched;
     if (out_.has_segment()) c.target = out_.target;
     else if (out_.replan_tried || out_.status == S::view_skipped) c.target = out_.viewpoint.position;
     if (out_.has_segment()) c.plan = &out_.segment;
@@ -69,7 +59,6 @@ class ActSystem {
  private:
   Core core_;
   typename Core::Output out_;
-  std::string status_;
 };
 
 /// The Active Track baseline in the simulator. reset() needs the subject's first pose, so
@@ -86,11 +75,12 @@ class ActiveTrackSystem {
     c.gimbal_pitch = out_.gimbal_pitch;
     c.gimbal_yaw = out_.gimbal_yaw;
     c.retries = out_.retries;
-    status_ = std::string(cinematographer::to_string(out_.status));
+    const bool stretched = out_.has_segment() && out_.plan_status == planning::PlanStatus::ok_after_stretch;
     if (out_.status == cinematographer::ActiveTrackStatus::plan_rejected)
-      status_ += "(" + std::string(planning::to_string(out_.plan_status)) + ")";
-    if (out_.has_segment() && out_.plan_status == planning::PlanStatus::ok_after_stretch) status_ += "(stretched)";
-    c.status = status_;
+      c.status = status_code(out_.status, out_.plan_status);
+    else
+      c.status = status_code(out_.status);
+    c.status.stretched = stretched;
     if (out_.status != cinematographer::ActiveTrackStatus::no_subject) c.target = out_.target;
     if (out_.has_segment()) c.plan = &out_.segment;
     return c;
@@ -101,7 +91,6 @@ class ActiveTrackSystem {
   cinematographer::ActiveTrack<double> core_;
   cinematographer::ActiveTrackOutput<double> out_;
   SkeletonFrame<double> first_;
-  std::string status_;
 };
 
 }  // namespace act::sim

@@ -104,7 +104,7 @@ inline void write_frames_csv(const std::filesystem::path& file, const std::vecto
     vec(os, f.target);
     os << ',';
     num(os, f.camera_yaw);
-    os << ',' << f.status << '\n';
+    os << ',' << to_string(f.status) << '\n';
   }
   if (!os) throw InvalidParameter("output file", "write failed: " + file.string());
 }
