@@ -16,7 +16,9 @@
 // camera (relative to the radius; w = 0.25 makes a move to the opposite side cost as much as
 // the whole quality term). The limits are exact bounds on e: the look pitch -e in
 // [min_pitch, max_pitch], and z = c_z + r sin(e) >= ground_z + min_height, which on the
-// sphere is a lower bound on e too; so no constraint is ever violated. Solver: NLopt's
+// sphere is a lower bound on e too; so no constraint is ever violated, except that when both
+// cannot hold the height wins over the pitch, the rule ViewpointSelector applies (one helper,
+// act/viewpoint/limits.hpp, for both). Solver: NLopt's
 // BOBYQA (derivative-free, bound-constrained) from up to three starts (the current camera's
 // direction, the clamped PCA axis on the camera's side and on the other side); the best
 // local optimum wins.
@@ -103,27 +105,51 @@ class ViewOptimiser {
     cam_dir = cam_dir.norm() > 1e-9 ? Vec3(cam_dir.normalized()) : Vec3::UnitX();
     const double az_cam = std::hypot(cam_dir.x(), cam_dir.y()) > 1e-9 ? std::atan2(cam_dir.y(), cam_dir.x()) : 0.0;
 
-    // Bounds on elevation from the pitch limits and the height limit.
-    const double e_hi = -opt_.limits.min_pitch;
-    double e_lo = -opt_.limits.max_pitch;
-    const double s_min = (opt_.limits.ground_z + opt_.limits.min_height - c.z()) / r;
-    if (s_min > std::sin(e_lo)) e_lo = s_min >= 1 ? e_hi : std::asin(std::min(1.0, s_min));
-    if (e_lo > e_hi) e_lo = e_hi;  // height wins over pitch: pin to the top of the allowed range
-    const double e_lo_pitch = -opt_.limits.max_pitch;
+    // The allowed elevations: the same rule as ViewpointSelector (viewpoint/limits.hpp; the
+    // height wins over the pitch when both cannot hold), as the bounds of the search.
+    const viewpoint::ElevationLimits<double> lim = viewpoint::elevation_limits(c.z(), r, opt_.limits.limits());
+    const double e_lo = lim.low(), e_hi = lim.high();
+    auto elevation_of = [](const Vec3& dir) { return std::atan2(dir.z(), std::hypot(dir.x(), dir.y())); };
+    // The elevation e3 would get from the paper's clamp: where the optimum lands on it, the
+    // optimiser reports the clamp the selector reports for the same pose.
+    bool e3_pc = false, e3_hc = false;
+    double e3_limited = 0;
 
-    auto finish_at = [&](double az, double el) {
+    auto place = [&](double az, double el) {
       vp.direction = frames::direction_from_yaw_pitch(az, el);
       vp.position = c + r * vp.direction;
       frames::yaw_pitch_from_direction<double>(-vp.direction, vp.yaw, vp.gimbal_pitch);
-      vp.pitch_clamped = el >= e_hi - 1e-6 || el <= e_lo_pitch + 1e-6;
-      vp.height_clamped = e_lo > e_lo_pitch + 1e-12 && el <= e_lo + 1e-6;
+    };
+    // Held: the camera's own direction, limited exactly as the selector limits a held one.
+    auto hold_camera = [&]() {
+      bool pc = false, hc = false;
+      place(az_cam, viewpoint::limit_elevation(elevation_of(cam_dir), lim, pc, hc));
+      vp.pitch_clamped = pc;
+      vp.height_clamped = hc;
+    };
+    // Optimised: the flags name the limit the optimum rests on. On the paper's clamped e3 they
+    // are the selector's flags for e3; on another bound, the clamp of an elevation just past it.
+    auto finish_at = [&](double az, double el) {
+      place(az, el);
+      constexpr double tol = 1e-6;
+      bool pc = false, hc = false;
+      if ((e3_pc || e3_hc) && std::abs(el - e3_limited) <= tol) {
+        pc = e3_pc;
+        hc = e3_hc;
+      } else if (el >= e_hi - tol) {
+        viewpoint::limit_elevation(e_hi + 10 * tol, lim, pc, hc);
+      } else if (el <= e_lo + tol) {
+        viewpoint::limit_elevation(e_lo - 10 * tol, lim, pc, hc);
+      }
+      vp.pitch_clamped = pc;
+      vp.height_clamped = hc;
     };
     if (!camera_ok || d.status == viewpoint::DescriptorStatus::non_finite || !d.ok()) {
       vp.status = !camera_ok || d.status == viewpoint::DescriptorStatus::non_finite ? viewpoint::ViewpointStatus::invalid_input
                                                                                     : viewpoint::ViewpointStatus::degenerate_pose;
       vp.held = true;
       vp.best_view = cam_dir;
-      finish_at(az_cam, std::clamp(std::asin(std::clamp(cam_dir.z(), -1.0, 1.0)), e_lo, e_hi));
+      hold_camera();
       return out;
     }
     vp.eigenvalues = d.eigenvalues;
@@ -131,6 +157,7 @@ class ViewOptimiser {
     Vec3 e3 = d.best_view_axis();
     if (e3.dot(cam_dir) < 0) e3 = -e3;
     vp.best_view = e3;
+    e3_limited = viewpoint::limit_elevation(elevation_of(e3), lim, e3_pc, e3_hc);
 
     ctx_.pose = &pose;
     ctx_.centre = c;
@@ -174,7 +201,7 @@ class ViewOptimiser {
     if (!std::isfinite(best_f)) {  // every start failed: hold the camera direction
       vp.status = viewpoint::ViewpointStatus::degenerate_pose;
       vp.held = true;
-      finish_at(az_cam, std::clamp(std::asin(std::clamp(cam_dir.z(), -1.0, 1.0)), e_lo, e_hi));
+      hold_camera();
       return out;
     }
     finish_at(best_x[0], best_x[1]);

@@ -5,7 +5,8 @@
 //   radius     r = r0 (1 + k v)                         Eq. 4, v from SubjectSpeedEstimator
 //   direction  d = +-e3, the PCA axis of least spread   Eq. 5, sign resolved by `side`
 //   gate       epsilon = lambda2 / lambda3 < 1.5 -> keep the previous direction   Eq. 6
-//   limits     viewpoint pitch in [-45, +15] deg, camera height >= 0.3 m
+//   limits     viewpoint pitch in [-45, +15] deg, camera height >= 0.3 m (limits.hpp: when
+//              both cannot hold, the height wins)
 //   camera     position c + r d, yaw and gimbal pitch pointing the optical axis at c.
 //
 // Pitch convention (act/core/frames.hpp): pitch is the elevation of a *viewing direction*,
@@ -37,6 +38,7 @@
 #include <act/core/error.hpp>
 #include <act/core/frames.hpp>
 #include <act/core/skeleton.hpp>
+#include <act/viewpoint/limits.hpp>
 #include <act/viewpoint/subject_speed.hpp>
 #include <act/viewpoint/view_descriptor.hpp>
 
@@ -74,6 +76,9 @@ struct ViewpointOptions {
   HoldMode hold = HoldMode::direction;
   SubjectSpeedOptions<Scalar> speed{};
   ViewDescriptorOptions<Scalar> descriptor{};
+
+  /// The pitch and height limits (limits.hpp), for the elevation rule shared with the optimiser.
+  ViewLimits<Scalar> limits() const noexcept { return {min_pitch, max_pitch, min_height, ground_z}; }
 
   /// Throws act::InvalidParameter naming the field.
   void validate() const {
@@ -154,7 +159,8 @@ struct Viewpoint {
 
 namespace detail {
 
-/// Limits a direction d (from the centre to the camera) to the pitch and height limits.
+/// Limits a direction d (from the centre to the camera) to the pitch and height limits
+/// (limits.hpp: the pitch first, then the height; the height wins when both cannot hold).
 /// Returns the limited unit direction and sets the flags. `fallback_azimuth` is used when d
 /// is (nearly) vertical and has no azimuth of its own.
 template <typename Scalar>
@@ -163,24 +169,8 @@ Eigen::Matrix<Scalar, 3, 1> limit_direction(const Eigen::Matrix<Scalar, 3, 1>& d
                                             bool& pitch_clamped, bool& height_clamped) noexcept {
   const Scalar horiz = std::sqrt(d.x() * d.x() + d.y() * d.y());  // unit d: no overflow, cheaper than hypot
   const Scalar azimuth = horiz > Scalar(1e-9) ? std::atan2(d.y(), d.x()) : fallback_azimuth;
-  Scalar elevation = std::atan2(d.z(), horiz);  // of the camera position seen from the centre
-  // Look pitch = -elevation in [min_pitch, max_pitch]  <=>  elevation in [-max_pitch, -min_pitch].
-  pitch_clamped = false;
-  height_clamped = false;
-  if (elevation > -opt.min_pitch) {
-    elevation = -opt.min_pitch;
-    pitch_clamped = true;
-  } else if (elevation < -opt.max_pitch) {
-    elevation = -opt.max_pitch;
-    pitch_clamped = true;
-  }
-  // Height: centre.z + r sin(elevation) >= ground_z + min_height. Safety before framing:
-  // if both cannot hold (subject far below the ground plane) the height wins.
-  const Scalar s_min = (opt.ground_z + opt.min_height - centre.z()) / radius;
-  if (std::sin(elevation) < s_min) {
-    elevation = s_min >= 1 ? frames::pi<Scalar>() / 2 * Scalar(0.999) : std::asin(s_min);
-    height_clamped = true;
-  }
+  const Scalar elevation = limit_elevation(std::atan2(d.z(), horiz), elevation_limits(centre.z(), radius, opt.limits()),
+                                           pitch_clamped, height_clamped);
   return frames::direction_from_yaw_pitch(azimuth, elevation);
 }
 
