@@ -6,7 +6,8 @@
 //   2. the perception model turns the true pose into the measured one;
 //   3. the system decides (its re-plan starts from the flown state of step 1);
 //   4. a new segment replaces the old one at t_k; the simulator measures how far its
-//      start is from the flown state (continuity, must be ~0: the planner fixes the start);
+//      start is from the flown state, up to jerk and yaw jerk (continuity, must be ~0: the
+//      planner fixes the start);
 //   5. the drone flies until t_{k+1}, sampled `substeps` times, and every sample is
 //      checked against the limits and the subject's clearance (the subject between two
 //      frames is the linear interpolation of the clip).
@@ -28,12 +29,14 @@
 #include <act/sim/metrics.hpp>
 #include <act/sim/perception_model.hpp>
 #include <act/sim/records.hpp>
+#include <act/sim/status_code.hpp>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace act::sim {
@@ -51,7 +54,7 @@ struct SystemCommand {
   const Plan* plan = nullptr;  ///< new segment starting now; nullptr: keep flying the current one
   double gimbal_pitch = 0;     ///< rad, up positive, held until the next frame
   double gimbal_yaw = kNaN;    ///< rad, ENU pan of a 3-axis gimbal (used with SimParams::gimbal_pan)
-  std::string_view status;     ///< the system's status code (to_string of its enum)
+  StatusCode status{};         ///< what the system decided and why (status_code(enum[, reason]))
   int retries = 0;
   Eigen::Vector3d target = Eigen::Vector3d::Constant(kNaN);
 };
@@ -239,10 +242,9 @@ ClipResult simulate(const ClipReplay& clip, System& system, PerceptionModel& per
     DroneState start = state;
     if (p.replan_from_reference && p.tracking.lag_s > 0) reference(t, start);
     const SystemCommand<Plan> cmd = system.step(t, measured, start);
-    fr.status = std::string(cmd.status);
+    fr.status = cmd.status;
     fr.retries = cmd.retries;
     fr.target = cmd.target;
-    ++S.status_counts[fr.status];
     gimbal = cmd.gimbal_pitch;
     if (std::isfinite(cmd.gimbal_yaw)) pan = cmd.gimbal_yaw;
     if (cmd.plan != nullptr) {
@@ -257,6 +259,12 @@ ClipResult simulate(const ClipReplay& clip, System& system, PerceptionModel& per
       S.max_continuity_error_velocity = std::max(S.max_continuity_error_velocity, (s0.velocity - start.velocity).norm());
       S.max_continuity_error_acceleration =
           std::max(S.max_continuity_error_acceleration, (s0.acceleration - start.acceleration).norm());
+      S.max_continuity_error_jerk = std::max(S.max_continuity_error_jerk, (s0.jerk - start.jerk).norm());
+      S.max_continuity_error_yaw = std::max(S.max_continuity_error_yaw, std::abs(s0.yaw - start.yaw));
+      S.max_continuity_error_yaw_rate = std::max(S.max_continuity_error_yaw_rate, std::abs(s0.yaw_rate - start.yaw_rate));
+      S.max_continuity_error_yaw_acceleration =
+          std::max(S.max_continuity_error_yaw_acceleration, std::abs(s0.yaw_acceleration - start.yaw_acceleration));
+      S.max_continuity_error_yaw_jerk = std::max(S.max_continuity_error_yaw_jerk, std::abs(s0.yaw_jerk - start.yaw_jerk));
     }
     R.frames.push_back(fr);
 
@@ -272,6 +280,14 @@ ClipResult simulate(const ClipReplay& clip, System& system, PerceptionModel& per
   }
 
   S.frames = static_cast<long>(R.frames.size());
+  // Frames per status text: the distinct codes first (a handful), then each named once.
+  std::vector<std::pair<StatusCode, long>> codes;
+  for (const FrameRecord& f : R.frames) {
+    auto it = std::find_if(codes.begin(), codes.end(), [&](const auto& c) { return c.first == f.status; });
+    if (it == codes.end()) codes.emplace_back(f.status, 1);
+    else ++it->second;
+  }
+  for (const auto& [code, n] : codes) S.status_counts[to_string(code)] += n;
   S.duration_s = clip.duration();
   if (!angles.empty()) {
     double sum = 0;
