@@ -93,6 +93,7 @@ struct ActiveTrackOutput {
   int retries = 0;
   planning::GuardVerdict guard = planning::GuardVerdict::no_subject;  ///< the look-ahead's verdict
   Scalar predicted_clearance = std::numeric_limits<Scalar>::infinity();  ///< m, of the plan before any escape
+  planning::EscapeStatus escape_status = planning::EscapeStatus::invalid_input;  ///< when an escape was searched
   bool has_segment() const noexcept {
     return status == ActiveTrackStatus::following || status == ActiveTrackStatus::escape;
   }
@@ -141,6 +142,7 @@ class ActiveTrack {
     out.gimbal_yaw = std::isfinite(pan_) ? pan_ : drone.yaw;
     out.guard = planning::GuardVerdict::no_subject;
     out.predicted_clearance = std::numeric_limits<Scalar>::infinity();
+    out.escape_status = planning::EscapeStatus::invalid_input;
     if (!reset_) {
       out.status = ActiveTrackStatus::not_reset;
       return;
@@ -154,6 +156,7 @@ class ActiveTrack {
       guard_.check(t, drone, out.has_segment() ? &out.segment : nullptr, guard_result_);
       out.guard = guard_result_.verdict;
       out.predicted_clearance = guard_result_.clearance.minimum;
+      out.escape_status = guard_result_.escape_status;
       if (guard_result_.verdict == planning::GuardVerdict::escape) {
         out.status = ActiveTrackStatus::escape;
         out.segment = guard_result_.escape.segment;

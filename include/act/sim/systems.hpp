@@ -40,8 +40,13 @@ class ActSystem {
     c.gimbal_yaw = out_.gimbal_yaw;
     c.retries = out_.retries;
     using S = cinematographer::CinematographerStatus;
-    const bool stretched = out_.has_segment() && out_.plan_status == planning::PlanStatus::ok_after_stretch;
-    if (out_.status == S::held_view || out_.status == S::view_skipped)
+    // An escape replaced the plan: its reason is the escape search's, and plan_status (of the
+    // replaced plan) says nothing about the escape segment's timing.
+    const bool stretched = out_.has_segment() && out_.status != S::escape &&
+                           out_.plan_status == planning::PlanStatus::ok_after_stretch;
+    if (out_.status == S::escape)
+      c.status = status_code(out_.status, out_.escape_status);
+    else if (out_.status == S::held_view || out_.status == S::view_skipped)
       c.status = status_code(out_.status, out_.view_status);
     else if (out_.status == S::plan_rejected || out_.status == S::retreat || out_.status == S::fallback)
       c.status = status_code(out_.status, out_.plan_status);
@@ -75,8 +80,12 @@ class ActiveTrackSystem {
     c.gimbal_pitch = out_.gimbal_pitch;
     c.gimbal_yaw = out_.gimbal_yaw;
     c.retries = out_.retries;
-    const bool stretched = out_.has_segment() && out_.plan_status == planning::PlanStatus::ok_after_stretch;
-    if (out_.status == cinematographer::ActiveTrackStatus::plan_rejected)
+    using A = cinematographer::ActiveTrackStatus;
+    const bool stretched =
+        out_.status == A::following && out_.plan_status == planning::PlanStatus::ok_after_stretch;
+    if (out_.status == A::escape)
+      c.status = status_code(out_.status, out_.escape_status);
+    else if (out_.status == A::plan_rejected)
       c.status = status_code(out_.status, out_.plan_status);
     else
       c.status = status_code(out_.status);
