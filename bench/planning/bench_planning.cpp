@@ -144,6 +144,26 @@ void BM_ReplanMinimalTime(benchmark::State& s) {
 void BM_ReplanMinimalTimeBrake(benchmark::State& s) {
   replan(s, "re-plan: minimal-time + brake fallback", TimingPolicy::minimal_time, Fallback::brake);
 }
+// The look-ahead (safety_guard.hpp): the forecast every frame pays, and the escape search an
+// unsafe frame pays (fixed candidates, certified), on the same cases' start states and subjects.
+void BM_GuardForecast(benchmark::State& state) {
+  timed(state, "look-ahead forecast (every frame)", [](const ReplanInput<double>& in) {
+    const MinSnapSegment<double> seg = solve_min_snap(in.start, in.target_position, in.target_yaw, 3.0);
+    benchmark::DoNotOptimize(predicted_clearance(seg, 0.0, in.subject, 2.0));
+  });
+}
+void BM_EscapePlan(benchmark::State& state) {
+  const EscapePlanner<double> planner;
+  EscapeOutput<double> out;
+  long found = 0, n = 0;
+  timed(state, "escape search (unsafe frame)", [&](const ReplanInput<double>& in) {
+    found += planner.plan(in.start, in.subject, 2.5, out) == EscapeStatus::found;
+    ++n;
+  });
+  state.counters["found"] = n ? double(found) / double(n) : 0.0;
+}
+BENCHMARK(BM_GuardForecast);
+BENCHMARK(BM_EscapePlan);
 BENCHMARK(BM_ReplanPaper);
 BENCHMARK(BM_ReplanPaperFallbacks);
 BENCHMARK(BM_ReplanMinimalTime);

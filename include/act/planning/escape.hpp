@@ -193,6 +193,9 @@ class EscapePlanner {
               std::max(S(0), start.velocity.dot(u)) * T * S(0.5);
         if (u.z() > S(0)) L = std::min(L, p_.max_climb / u.z());
         if (u.z() < S(0)) L = std::min(L, std::max(S(0), (start.position.z() - p_.min_z) / -u.z()));
+        // Once a candidate reaches `wanted`, only shorter moves can win: L grows with T, so
+        // this direction's longer durations cannot (the pruning keeps unsafe frames cheap).
+        if (best_reaches && L >= best_len) break;
         for (int shrink = 0; shrink < 2 && L > S(1e-3); ++shrink, L *= S(0.6)) {
           const Vec3<S> target = start.position + L * u;
           const Vec3<S> look = subject.at(T) - target;
