@@ -5,8 +5,11 @@
 //
 // Input: the CMU walk 120_11 (10.4 s) at 25 Hz from ACT_MOCAP_DIR, replayed in a loop with
 // the drone flying each returned segment for one frame (the simulator's ideal tracking), so
-// every call sees a realistic start state. Without ACT_MOCAP_DIR a constructed walking
-// T-pose is used (and said so). Per-call latencies with steady_clock: median_ns / p99_ns
+// every call sees a realistic start state; at each loop the drone and the loop are reset
+// (untimed), as a new flight: the subject does not teleport onto the drone. Without
+// ACT_MOCAP_DIR a constructed walking T-pose is used (and said so). BM_CinematographerRunner
+// replays the run 35_17 the same way: the runner comes at the drone, most frames run the
+// look-ahead escape search (the worst case of the loop). Per-call latencies with steady_clock: median_ns / p99_ns
 // counters. Run pinned: taskset -c 1 build/bench/cinematographer/bench_cinematographer
 #include <act/mocap/load.hpp>
 #include <act/mocap/resample.hpp>
@@ -24,24 +27,34 @@
 
 namespace {
 
+act::SkeletonSequence<double> constructed_walk() {
+  act::SkeletonSequence<double> q;
+  q.frame_rate_hz = 25;
+  for (int k = 0; k < 260; ++k) {
+    const double t = k / 25.0;
+    act::SkeletonFrame<double> f;
+    for (int j = 0; j < act::kJointCount; ++j)
+      f.set(static_cast<act::Joint>(j), Eigen::Vector3d(0.8 * t + (j >= 5 ? 0.3 * std::sin(6 * t + j) : 0.0),
+                                                        0.1 * (j % 4) - 0.15, 0.13 * (13 - j)));
+    q.push_back(t, f);
+  }
+  return q;
+}
+
+act::SkeletonSequence<double> load_or_constructed(const char* name) {
+  const char* dir = std::getenv("ACT_MOCAP_DIR");
+  if (dir != nullptr && std::filesystem::exists(std::filesystem::path(dir) / name))
+    return act::mocap::resample(act::mocap::load_clip(std::filesystem::path(dir) / name), 25.0);
+  std::fprintf(stderr, "bench_cinematographer: ACT_MOCAP_DIR not set, using a constructed walk for %s\n", name);
+  return constructed_walk();
+}
+
 const act::SkeletonSequence<double>& clip() {
-  static const act::SkeletonSequence<double> s = [] {
-    const char* dir = std::getenv("ACT_MOCAP_DIR");
-    if (dir != nullptr && std::filesystem::exists(std::filesystem::path(dir) / "120_11.amc"))
-      return act::mocap::resample(act::mocap::load_clip(std::filesystem::path(dir) / "120_11.amc"), 25.0);
-    std::fprintf(stderr, "bench_cinematographer: ACT_MOCAP_DIR not set, using a constructed walk\n");
-    act::SkeletonSequence<double> q;
-    q.frame_rate_hz = 25;
-    for (int k = 0; k < 260; ++k) {
-      const double t = k / 25.0;
-      act::SkeletonFrame<double> f;
-      for (int j = 0; j < act::kJointCount; ++j)
-        f.set(static_cast<act::Joint>(j), Eigen::Vector3d(0.8 * t + (j >= 5 ? 0.3 * std::sin(6 * t + j) : 0.0),
-                                                          0.1 * (j % 4) - 0.15, 0.13 * (13 - j)));
-      q.push_back(t, f);
-    }
-    return q;
-  }();
+  static const act::SkeletonSequence<double> s = load_or_constructed("120_11.amc");
+  return s;
+}
+const act::SkeletonSequence<double>& runner_clip() {
+  static const act::SkeletonSequence<double> s = load_or_constructed("35_17.amc");
   return s;
 }
 
@@ -52,15 +65,17 @@ void report(benchmark::State& st, std::vector<double>& ns) {
   st.counters["max_ns"] = ns.back();
 }
 
-template <typename Step>
-void drive(benchmark::State& st, Step&& step) {
-  const auto& c = clip();
+template <typename Step, typename Restart>
+void drive(benchmark::State& st, const act::SkeletonSequence<double>& c, Step&& step, Restart&& restart) {
   std::vector<double> ns;
   ns.reserve(1 << 20);
   std::size_t k = 0;
   double t_offset = 0;
   for (auto _ : st) {
-    if (k == c.size()) {  // loop the clip: times must keep increasing
+    if (k == c.size()) {  // loop the clip as a new flight: times keep increasing
+      st.PauseTiming();
+      restart();
+      st.ResumeTiming();
       k = 0;
       t_offset += c.duration() + 1.0 / 25.0;
     }
@@ -72,24 +87,41 @@ void drive(benchmark::State& st, Step&& step) {
   }
   report(st, ns);
 }
+template <typename Step>
+void drive(benchmark::State& st, Step&& step) {
+  drive(st, clip(), step, [] {});
+}
 
-act::planning::DroneState<double> start_state() {
+act::planning::DroneState<double> start_state(const act::SkeletonSequence<double>& c = clip()) {
   double pitch = 0;
-  return act::sim::initial_state(clip().frames[0], {}, pitch);
+  return act::sim::initial_state(c.frames[0], {}, pitch);
 }
 
 // The full ACT update.
-void BM_CinematographerUpdate(benchmark::State& st) {
+void full_update(benchmark::State& st, const act::SkeletonSequence<double>& c) {
   act::cinematographer::Cinematographer<double> cine;
   act::cinematographer::CinematographerOutput<double> out;
-  auto drone = start_state();
-  drive(st, [&](double t, const act::SkeletonFrame<double>& f) {
-    cine.update(t, f, drone, out);
-    benchmark::DoNotOptimize(out.gimbal_pitch);
-    if (out.has_segment()) drone = out.segment.state(1.0 / 25.0);
-  });
+  auto drone = start_state(c);
+  long escapes = 0, frames = 0;
+  drive(
+      st, c,
+      [&](double t, const act::SkeletonFrame<double>& f) {
+        cine.update(t, f, drone, out);
+        benchmark::DoNotOptimize(out.gimbal_pitch);
+        if (out.has_segment()) drone = out.segment.state(1.0 / 25.0);
+        escapes += out.escape_status != act::planning::EscapeStatus::invalid_input;  // a search ran
+        ++frames;
+      },
+      [&] {
+        cine.reset();
+        drone = start_state(c);
+      });
+  st.counters["searched"] = frames ? double(escapes) / double(frames) : 0.0;
 }
+void BM_CinematographerUpdate(benchmark::State& st) { full_update(st, clip()); }
+void BM_CinematographerRunner(benchmark::State& st) { full_update(st, runner_clip()); }
 BENCHMARK(BM_CinematographerUpdate)->MinTime(2.0);
+BENCHMARK(BM_CinematographerRunner)->MinTime(1.0);
 
 // Its stages alone, on the same data (the ratio to the full update shows the loop's overhead).
 void BM_StageRefinePredict(benchmark::State& st) {
@@ -119,11 +151,17 @@ void BM_ActiveTrackUpdate(benchmark::State& st) {
   act::cinematographer::ActiveTrackOutput<double> out;
   auto drone = start_state();
   at.reset(drone, clip().frames[0], 0.0);
-  drive(st, [&](double t, const act::SkeletonFrame<double>& f) {
-    at.update(t, f, drone, out);
-    benchmark::DoNotOptimize(out.gimbal_pitch);
-    if (out.has_segment()) drone = out.segment.state(1.0 / 25.0);
-  });
+  drive(
+      st, clip(),
+      [&](double t, const act::SkeletonFrame<double>& f) {
+        at.update(t, f, drone, out);
+        benchmark::DoNotOptimize(out.gimbal_pitch);
+        if (out.has_segment()) drone = out.segment.state(1.0 / 25.0);
+      },
+      [&] {
+        drone = start_state();
+        at.reset(drone, clip().frames[0], 0.0);
+      });
 }
 BENCHMARK(BM_ActiveTrackUpdate)->MinTime(1.0);
 

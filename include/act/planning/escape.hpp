@@ -56,16 +56,35 @@ struct ClearanceForecast {
 /// The forecast of the plan `seg` flown from its local time t0 (holding its end point after
 /// its duration), time 0 being "now" for the subject prediction. Sampled every
 /// horizon / samples: a choice criterion, not a certificate (the escape's clearance over
-/// its own duration is certified separately).
+/// its own duration is certified separately). `stride` > 1 takes every stride-th of those
+/// samples (and the last): a subset, so its minimum bounds the full one from above, with the
+/// same final distance (exact pruning for a search). The hot loop of an unsafe frame: one
+/// normalised time per sample, the three axes' Horner sums, squared distances.
 template <typename S>
 ClearanceForecast<S> predicted_clearance(const MinSnapSegment<S>& seg, S t0, const SubjectPrediction<S>& subject,
-                                         S horizon, int samples = 40) noexcept {
-  ClearanceForecast<S> f;
-  for (int k = 0; k <= samples; ++k) {
+                                         S horizon, int samples = 40, int stride = 1) noexcept {
+  const S T = seg.duration();
+  const auto& cx = seg.axis(axis_x).c;
+  const auto& cy = seg.axis(axis_y).c;
+  const auto& cz = seg.axis(axis_z).c;
+  S best2 = std::numeric_limits<S>::infinity(), last2 = best2;
+  for (int k = 0;; k = std::min(k + std::max(stride, 1), samples)) {
     const S t = horizon * S(k) / S(samples);
-    f.final = (seg.position(std::min(t0 + t, seg.duration())) - subject.at(t)).norm();
-    f.minimum = std::min(f.minimum, f.final);
+    const S tau = T > S(0) ? std::min((t0 + t) / T, S(1)) : S(0);
+    S x = cx[7], y = cy[7], z = cz[7];
+    for (int j = 6; j >= 0; --j) {
+      x = x * tau + cx[j];
+      y = y * tau + cy[j];
+      z = z * tau + cz[j];
+    }
+    const Vec3<S> s = subject.at(t);
+    last2 = (x - s.x()) * (x - s.x()) + (y - s.y()) * (y - s.y()) + (z - s.z()) * (z - s.z());
+    best2 = std::min(best2, last2);
+    if (k == samples) break;
   }
+  ClearanceForecast<S> f;
+  f.minimum = std::sqrt(best2);
+  f.final = std::sqrt(last2);
   return f;
 }
 
@@ -202,15 +221,19 @@ class EscapePlanner {
           const S facing = look.head(2).norm() > S(1e-6) ? std::atan2(look.y(), look.x()) : start.yaw;
           MinSnapSegment<S> seg = MinSnapFamily<S>(start, target, facing, EndCondition::rest).at(T);
           ++out.candidates;
+          // Worth going on only if it would be chosen; first on a quarter of the samples,
+          // whose minimum bounds the full one from above (exact pruning), then on all.
+          auto wins = [&](const ClearanceForecast<S>& c) {
+            return c.minimum >= wanted ? (!best_reaches || L < best_len) : (!best_reaches && c.better_than(best_clear));
+          };
+          if (!wins(predicted_clearance(seg, S(0), subject, p_.horizon, p_.samples, 4))) break;
           if (!above_floor(seg)) {  // a shorter one may stay above it if it heads down
             if (u.z() < S(0)) continue;
             break;
           }
           const ClearanceForecast<S> clear = predicted_clearance(seg, S(0), subject, p_.horizon, p_.samples);
           const bool reaches = clear.minimum >= wanted;
-          // Worth certifying only if it would be chosen.
-          const bool better = reaches ? (!best_reaches || L < best_len) : (!best_reaches && clear.better_than(best_clear));
-          if (!better) break;
+          if (!wins(clear)) break;
           CheckResult<S> dyn = check_dynamics(seg, lim_, depth_);
           if (dyn.violation == Violation::yaw_rate) {  // facing the subject turns too fast: keep the heading
             seg = MinSnapFamily<S>(start, target, start.yaw, EndCondition::rest).at(T);
