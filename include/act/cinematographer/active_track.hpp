@@ -26,6 +26,7 @@
 #include <act/planning/replanner.hpp>
 #include <act/planning/safety_guard.hpp>
 #include <act/cinematographer/gimbal.hpp>
+#include <act/cinematographer/look_ahead.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -152,25 +153,8 @@ class ActiveTrack {
       return;
     }
     follow(t, measured, drone, out);
-    if (p_.escape_on_danger) {
-      guard_.check(t, drone, out.has_segment() ? &out.segment : nullptr, guard_result_);
-      out.guard = guard_result_.verdict;
-      out.predicted_clearance = guard_result_.clearance.minimum;
-      out.escape_status = guard_result_.escape_status;
-      if (guard_result_.verdict == planning::GuardVerdict::escape) {
-        out.status = ActiveTrackStatus::escape;
-        out.segment = guard_result_.escape.segment;
-        out.target = guard_result_.escape.target;
-        out.retries = 0;
-        const Scalar lead = Scalar(1) / p_.camera_rate_hz;
-        planning::SubjectPrediction<Scalar> next;
-        if (guard_.predict(t + lead, next))
-          aim_gimbal<Scalar>(out.segment.position(lead), next.position, p_.gimbal_min_pitch, p_.gimbal_max_pitch, gimbal_, pan_);
-        out.gimbal_pitch = gimbal_;
-        out.gimbal_yaw = pan_;
-      }
-    }
-    if (out.has_segment()) guard_.commit(t, out.segment);
+    look_ahead(p_.escape_on_danger, guard_, guard_result_, t, Scalar(1) / p_.camera_rate_hz, drone,
+               ActiveTrackStatus::escape, p_.gimbal_min_pitch, p_.gimbal_max_pitch, gimbal_, pan_, out);
   }
 
  private:

@@ -42,6 +42,7 @@
 #include <act/core/frames.hpp>
 #include <act/core/skeleton.hpp>
 #include <act/cinematographer/gimbal.hpp>
+#include <act/cinematographer/look_ahead.hpp>
 #include <act/planning/replanner.hpp>
 #include <act/planning/safety_guard.hpp>
 #include <act/refinement/polynomial_refiner.hpp>
@@ -242,22 +243,8 @@ class Cinematographer {
     }
     decide(t, drone, rs, out);
     // 5. Look-ahead over the plan just decided (or the one being flown).
-    if (p_.escape_on_danger) {
-      guard_.check(t, drone, out.has_segment() ? &out.segment : nullptr, guard_result_);
-      out.guard = guard_result_.verdict;
-      out.predicted_clearance = guard_result_.clearance.minimum;
-      out.escape_status = guard_result_.escape_status;
-      if (guard_result_.verdict == planning::GuardVerdict::escape) {
-        out.status = CinematographerStatus::escape;
-        out.segment = guard_result_.escape.segment;
-        out.target = guard_result_.escape.target;
-        out.retries = 0;
-        const Scalar dt = Scalar(1) / p_.camera_rate_hz;
-        planning::SubjectPrediction<Scalar> next;
-        if (guard_.predict(t + dt, next)) aim_gimbal(out.segment.position(dt), next.position, out);
-      }
-    }
-    if (out.has_segment()) guard_.commit(t, out.segment);
+    look_ahead(p_.escape_on_danger, guard_, guard_result_, t, Scalar(1) / p_.camera_rate_hz, drone,
+               CinematographerStatus::escape, p_.gimbal_min_pitch, p_.gimbal_max_pitch, gimbal_, pan_, out);
   }
 
   Output update(Scalar t, const Frame& measured, const State& drone) noexcept {

@@ -1,0 +1,43 @@
+// act/cinematographer/look_ahead.hpp: the last step of both camera loops (ACT and Active
+// Track): the look-ahead safety over the plan just decided (planning/safety_guard.hpp).
+//
+// The plan is the loop's new segment (out.has_segment()) or, without one, the segment being
+// flown. On an escape the escape segment replaces it, with its end point as the target, and
+// the gimbal is re-aimed one frame ahead (from the escape segment) at the subject's predicted
+// centre. Whatever is finally handed over is committed to the guard.
+#pragma once
+
+#include <act/cinematographer/gimbal.hpp>
+#include <act/planning/safety_guard.hpp>
+
+#include <cmath>
+
+namespace act::cinematographer {
+
+/// `Output` has status, segment, target, retries, guard, predicted_clearance, escape_status,
+/// gimbal_pitch, gimbal_yaw and has_segment(); `escape` is the loop's own escape status.
+template <typename Scalar, typename Output, typename Status>
+void look_ahead(bool enabled, planning::SafetyGuard<Scalar>& guard, planning::GuardResult<Scalar>& result, Scalar t,
+                Scalar frame_dt, const planning::DroneState<Scalar>& drone, Status escape, Scalar min_pitch,
+                Scalar max_pitch, Scalar& gimbal, Scalar& pan, Output& out) noexcept {
+  if (enabled) {
+    guard.check(t, drone, out.has_segment() ? &out.segment : nullptr, result);
+    out.guard = result.verdict;
+    out.predicted_clearance = result.clearance.minimum;
+    out.escape_status = result.escape_status;
+    if (result.verdict == planning::GuardVerdict::escape) {
+      out.status = escape;
+      out.segment = result.escape.segment;
+      out.target = result.escape.target;
+      out.retries = 0;
+      planning::SubjectPrediction<Scalar> next;
+      if (guard.predict(t + frame_dt, next))
+        aim_gimbal<Scalar>(out.segment.position(frame_dt), next.position, min_pitch, max_pitch, gimbal, pan);
+      out.gimbal_pitch = gimbal;
+      if (std::isfinite(pan)) out.gimbal_yaw = pan;
+    }
+  }
+  if (out.has_segment()) guard.commit(t, out.segment);
+}
+
+}  // namespace act::cinematographer
