@@ -60,7 +60,7 @@ void report(benchmark::State& state, std::vector<double>& ns) {
 template <typename Refiner>
 void run_refiner(benchmark::State& state, Refiner& ref) {
   const auto& f = frames(static_cast<int>(state.range(0)));
-  double groups = 0;
+  double groups = 0, fresh = 0;
   std::vector<double> ns;
   ns.reserve(static_cast<std::size_t>(state.max_iterations));
   Frame refined, next;
@@ -75,16 +75,29 @@ void run_refiner(benchmark::State& state, Refiner& ref) {
     benchmark::DoNotOptimize(s);
     benchmark::DoNotOptimize(next.positions.data());
     ns.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count());
-    if constexpr (std::is_same_v<Refiner, act::PolynomialRefiner<double>>) groups += ref.predictor().factorisations();
+    if constexpr (std::is_same_v<Refiner, act::PolynomialRefiner<double>>) {
+      groups += ref.predictor().factorisations();
+      fresh += ref.predictor().fresh_factorisations();
+    }
     t += kDt;
     if (++k == f.size()) k = 0;
   }
   report(state, ns);
-  if (groups > 0) state.counters["factorisations"] = groups / double(ns.size());
+  if (groups > 0) state.counters["groups"] = groups / double(ns.size());
+  if (groups > 0) state.counters["fresh"] = fresh / double(ns.size());
 }
 
 void BM_PolynomialRefiner(benchmark::State& state) {
-  act::PolynomialRefiner<double> ref;  // N = 15, n = 5, w = 200
+  act::PolynomialRefiner<double> ref;  // N = 15, n = 5, w = 200; factorisations reused across frames
+  run_refiner(state, ref);
+}
+
+// The same refiner with reuse_factorisations = false: every window group is factorised
+// from scratch on every push (the path before the cross-frame table; the baseline ratio).
+void BM_PolynomialRefinerFromScratch(benchmark::State& state) {
+  act::PolynomialRefinerParams p;
+  p.predictor.reuse_factorisations = false;
+  act::PolynomialRefiner<double> ref(p);
   run_refiner(state, ref);
 }
 
@@ -221,6 +234,7 @@ void BM_ClockOverhead(benchmark::State& state) {
 
 // Argument: per-joint miss rate in per cent (0, 1, 5).
 BENCHMARK(BM_PolynomialRefiner)->Arg(0)->Arg(1)->Arg(5)->Iterations(200000)->Repetitions(3);
+BENCHMARK(BM_PolynomialRefinerFromScratch)->Arg(0)->Arg(1)->Arg(5)->Iterations(200000)->Repetitions(3);
 BENCHMARK(BM_NaivePerCoordinate)->Arg(0)->Arg(1)->Arg(5)->Iterations(200000)->Repetitions(3);
 BENCHMARK(BM_KalmanRefiner)->Arg(1)->Iterations(200000)->Repetitions(3);
 BENCHMARK(BM_ClockOverhead)->Iterations(200000)->Repetitions(3);

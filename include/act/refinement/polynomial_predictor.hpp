@@ -19,7 +19,24 @@
 //  * The normal matrix A = V'V + (w/h^3) G depends only on the window's timestamps, so
 //    one Cholesky factorisation serves every coordinate that shares those timestamps
 //    (all 13 x 3 in the usual case where every joint was seen in the same frames).
-//    Joints with other windows (missed some frames) get their own factorisation.
+//    Joints with other windows (missed some frames) form their own group. Groups are
+//    found by comparing 64-bit sample masks over the recent pushes (bit k = sample k
+//    pushes ago), not timestamps: the same mask means the same pushes, hence the same
+//    times bit for bit.
+//  * Factorisations are reused across frames (Params::reuse_factorisations). In
+//    normalised time a window depends only on its pattern of samples and on h, so at a
+//    steady frame rate the same patterns recur: the full window every frame, and a
+//    window with a hole at position p whenever some joint missed a frame p samples ago.
+//    A fixed table (kFactorCacheSize entries, least recently used replaced) keyed by the
+//    pattern holds tau, h and A^-1; an entry is reused only if every tau and h agree
+//    with the current window's to within 16 ulp of its timestamps (tau tolerance
+//    16 eps max(|t_0|, |t_N|) / h), i.e. a hit is the exact fit of timestamps that
+//    differ from the given ones by at most 16 ulp, below the rounding that any real
+//    clock's timestamps carry. Jittered timestamps simply miss and are factorised fresh.
+//    (A rank-1 Cholesky downdate of the full window's factor does not apply: a joint
+//    that missed a frame has a window reaching one sample further back, so its
+//    normalisation t_c, h and its penalty interval differ from the full window's, and
+//    A changes in every entry, not by a low-rank term; see docs/refinement.md.)
 //  * Evaluation never forms the coefficients: p(t*) = phi(t*)' A^-1 V' S = S kappa with
 //    the m-vector kappa = V A^-1 phi(t*), one small solve per window group per query,
 //    then a 3 x m times m product per joint.
@@ -48,6 +65,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <limits>
 #include <string>
@@ -62,6 +80,10 @@ struct PolynomialPredictorParams {
   int order = 5;                      ///< n: polynomial order (>= 0, <= MaxOrder, < window)
   double acceleration_weight = 200;   ///< w [s^3]: weight of the integrated squared acceleration (>= 0)
   double max_gap = 0.5;               ///< [s] a joint not seen for longer has no model; its window restarts (> 0)
+  /// Reuse factorisations of recurring window patterns across frames (same predictions to
+  /// ~1e-12 m, see the header comment). false = factorise every window group from scratch
+  /// on every push (the reference path, kept for tests and the benchmark baseline).
+  bool reuse_factorisations = true;
 
   /// What our CMU evaluation supports at 30 Hz (docs/refinement.md): the paper's N and n
   /// with w = 0.001 s^3. With the paper's w = 200 s^3 the penalty flattens every order to
@@ -95,6 +117,25 @@ Scalar monomial_curvature_gram(int j, int k) noexcept {
   if (j < 2 || k < 2 || ((j + k) % 2) != 0) return Scalar(0);
   return Scalar(j * (j - 1) * k * (k - 1)) * Scalar(2) / Scalar(j + k - 3);
 }
+
+inline int popcount64(std::uint64_t x) noexcept {
+#if defined(__GNUC__) || defined(__clang__)
+  return __builtin_popcountll(x);
+#else
+  int c = 0;
+  for (; x != 0; x &= x - 1) ++c;
+  return c;
+#endif
+}
+inline int count_trailing_zeros64(std::uint64_t x) noexcept {  // x != 0
+#if defined(__GNUC__) || defined(__clang__)
+  return __builtin_ctzll(x);
+#else
+  int c = 0;
+  for (; (x & 1u) == 0; x >>= 1) ++c;
+  return c;
+#endif
+}
 }  // namespace detail
 
 /// Eq. 2-3 predictor for the 13 joints. MaxWindow / MaxOrder fix the storage (no
@@ -108,6 +149,8 @@ class PolynomialPredictor {
   using Params = PolynomialPredictorParams;
   static constexpr int kMaxWindow = MaxWindow;
   static constexpr int kMaxOrder = MaxOrder;
+  /// Entries of the cross-frame factorisation table (more than the 13 groups one frame can use).
+  static constexpr int kFactorCacheSize = 32;
 
   explicit PolynomialPredictor(const Params& params = {}) : params_(params) {
     params_.validate(MaxWindow, MaxOrder);
@@ -121,11 +164,15 @@ class PolynomialPredictor {
 
   const Params& params() const noexcept { return params_; }
 
-  /// Forget all history.
+  /// Forget all history (and the factorisation table).
   void reset() noexcept {
-    for (auto& w : windows_) w.count = 0, w.head = 0;
+    for (auto& w : windows_) w.count = 0, w.head = 0, w.seen = 0;
     group_count_ = 0;
+    fresh_ = 0;
     group_of_.fill(-1);
+    cache_pattern_.fill(0);
+    cache_use_.fill(0);
+    stamp_ = 0;
     last_time_ = -std::numeric_limits<Scalar>::infinity();
   }
 
@@ -144,8 +191,10 @@ class PolynomialPredictor {
     if (!std::isfinite(t) || !(t > last_time_)) return false;
     const int N = params_.window;
     for (int j = 0; j < kJointCount; ++j) {
-      if (!frame.valid.test(static_cast<std::size_t>(j)) || !frame.positions.col(j).allFinite()) continue;
       JointWindow& w = windows_[static_cast<std::size_t>(j)];
+      const bool take = frame.valid.test(static_cast<std::size_t>(j)) && frame.positions.col(j).allFinite();
+      w.seen = (w.seen << 1) | std::uint64_t(take);
+      if (!take) continue;
       if (w.count > 0 && t - w.newest(N) > max_gap_) w.count = 0, w.head = 0;  // stale: new segment
       // Each sample is written twice (at head and head + N) so that the chronological
       // window is always one contiguous slice [head + N - count, head + N).
@@ -174,7 +223,7 @@ class PolynomialPredictor {
   /// Order actually fitted for a joint: min(n, samples - 1), -1 without samples.
   int effective_order(Joint j) const noexcept {
     const int g = group_of_[static_cast<std::size_t>(index(j))];
-    return g < 0 ? -1 : groups_[static_cast<std::size_t>(g)].order;
+    return g < 0 ? -1 : factor_of(groups_[static_cast<std::size_t>(g)]).order;
   }
   /// Time of a joint's newest sample (-inf without samples).
   Scalar newest_time(Joint j) const noexcept {
@@ -183,11 +232,16 @@ class PolynomialPredictor {
   }
   /// Time of the last accepted push (-inf before the first).
   Scalar last_time() const noexcept { return last_time_; }
-  /// Number of distinct window timestamp sets, i.e. factorisations (1 in the usual case).
+  /// Number of distinct window timestamp sets (groups; one solve each per query), 1 in the usual case.
   int factorisations() const noexcept { return group_count_; }
+  /// How many of those the last push (or reset(Joint)) had to factorise from scratch (the
+  /// others came from the cross-frame table; all of them with reuse_factorisations = false).
+  int fresh_factorisations() const noexcept { return fresh_; }
 
  private:
   static constexpr int kK = MaxOrder + 1;  // coefficients
+  static constexpr int kFactors = kJointCount + kFactorCacheSize;
+  static_assert(kFactorCacheSize > kJointCount, "an entry in use this frame must never be the one replaced");
   using TimeArray = std::array<Scalar, 2 * MaxWindow>;
 
   struct JointWindow {
@@ -195,21 +249,42 @@ class PolynomialPredictor {
     // one column per axis (structure of arrays), so each coordinate's window is a
     // contiguous segment and the per-coordinate dot product vectorises
     Eigen::Matrix<Scalar, 2 * MaxWindow, 3> p = Eigen::Matrix<Scalar, 2 * MaxWindow, 3>::Zero();
+    std::uint64_t seen = 0;  // bit k: a sample was taken k pushes ago (window or not)
     int head = 0;   // next write position in [0, N)
     int count = 0;  // samples held, <= N
     int start(int N) const noexcept { return head + N - count; }
     Scalar newest(int N) const noexcept { return t[static_cast<std::size_t>(head + N - 1)]; }
+    // The window's samples as a mask over the last 64 pushes: its `count` most recent
+    // samples are the lowest `count` set bits of `seen`. 0 when the window reaches further
+    // back than 64 pushes ("wide": grouped by comparing timestamps instead).
+    std::uint64_t mask() const noexcept {
+      std::uint64_t rest = seen;
+      for (int c = 0; c < count; ++c) {
+        if (rest == 0) return 0;
+        rest &= rest - 1;  // clear the lowest set bit
+      }
+      return seen ^ rest;
+    }
+  };
+
+  // A factorised window: normalised sample times, the h its penalty was scaled with, A^-1.
+  struct Factor {
+    int m = 0;                 // samples
+    int order = 0;             // fitted order, min(n, m - 1)
+    Scalar inv_h = 1;          // 1 / h of the window it was made for (penalty w / h^3)
+    std::array<Scalar, MaxWindow> tau{};
+    Scalar Ainv[kK][kK] = {};  // inverse of the normal matrix A
   };
 
   // Joints whose windows hold the same timestamps share one of these.
   struct Group {
-    int m = 0;                        // samples
-    int order = 0;                    // fitted order, min(n, m - 1)
-    int representative = 0;           // a joint of the group (its window gives the timestamps)
-    Scalar tc = 0, inv_h = 1;         // tau = (t - tc) * inv_h
-    std::array<Scalar, MaxWindow> tau{};
-    Scalar Ainv[kK][kK] = {};         // inverse of the normal matrix A
+    std::uint64_t mask = 0;   // window mask (0 = wide)
+    int representative = 0;   // a joint of the group (its window gives the timestamps)
+    int factor = 0;           // index into factors_: [0, 13) own storage, above: the table
+    Scalar tc = 0, inv_h = 1;  // tau = (t - tc) * inv_h for this window
   };
+
+  const Factor& factor_of(const Group& g) const noexcept { return factors_[static_cast<std::size_t>(g.factor)]; }
 
   bool same_times(int a, int b) const noexcept {
     const JointWindow& wa = windows_[static_cast<std::size_t>(a)];
@@ -224,36 +299,95 @@ class PolynomialPredictor {
 
   void rebuild_groups() noexcept {
     group_count_ = 0;
+    fresh_ = 0;
+    ++stamp_;  // entries stamped with this value are referenced by the groups being built
+    const bool reuse = params_.reuse_factorisations;
     for (int j = 0; j < kJointCount; ++j) {
       group_of_[static_cast<std::size_t>(j)] = -1;
-      if (windows_[static_cast<std::size_t>(j)].count == 0) continue;
+      const JointWindow& w = windows_[static_cast<std::size_t>(j)];
+      if (w.count == 0) continue;
+      const std::uint64_t mask = reuse ? w.mask() : 0;
       int g = 0;
-      for (; g < group_count_; ++g)
-        if (same_times(groups_[static_cast<std::size_t>(g)].representative, j)) break;
+      for (; g < group_count_; ++g) {
+        const Group& grp = groups_[static_cast<std::size_t>(g)];
+        if (mask != 0 ? grp.mask == mask : (grp.mask == 0 && same_times(grp.representative, j))) break;
+      }
       if (g == group_count_) {
-        factorise(j, groups_[static_cast<std::size_t>(g)]);
+        Group& grp = groups_[static_cast<std::size_t>(g)];
+        grp.mask = mask;
+        grp.representative = j;
+        normalise(w, grp);
+        grp.factor = mask != 0 ? cached_factor(w, grp) : -1;
+        if (grp.factor < 0) {  // wide window, reuse off, or its pattern's entry is taken this push
+          grp.factor = g;
+          factorise(w, grp, factors_[static_cast<std::size_t>(g)]);
+        }
         ++group_count_;
       }
       group_of_[static_cast<std::size_t>(j)] = static_cast<signed char>(g);
     }
   }
 
+  // tau = (t - t_c) / h with t_c the window centre and h its half-span.
+  void normalise(const JointWindow& w, Group& g) const noexcept {
+    const int s = w.start(params_.window), m = w.count;
+    const Scalar t0 = w.t[static_cast<std::size_t>(s)], t1 = w.t[static_cast<std::size_t>(s + m - 1)];
+    const Scalar h = m > 1 ? (t1 - t0) / Scalar(2) : Scalar(1);
+    g.tc = m > 1 ? (t0 + t1) / Scalar(2) : t0;
+    g.inv_h = Scalar(1) / h;
+  }
+
+  // The table entry for this window's pattern: reused when its tau and h match the
+  // window's to 16 ulp of the timestamps, else (re)factorised in place. Returns its index
+  // into factors_, or -1 when the entry does not match but a group of this push uses it.
+  int cached_factor(const JointWindow& w, const Group& g) noexcept {
+    const int N = params_.window, s = w.start(N), m = w.count;
+    const std::uint64_t pattern = g.mask >> detail::count_trailing_zeros64(g.mask);  // newest sample at bit 0
+    int slot = -1, victim = 0;
+    for (int c = 0; c < kFactorCacheSize; ++c) {
+      if (cache_pattern_[static_cast<std::size_t>(c)] == pattern) {
+        slot = c;
+        break;
+      }
+      if (cache_use_[static_cast<std::size_t>(c)] < cache_use_[static_cast<std::size_t>(victim)]) victim = c;
+    }
+    if (slot >= 0) {
+      const Factor& f = factors_[static_cast<std::size_t>(kJointCount + slot)];
+      const Scalar t_abs = std::max(std::abs(w.t[static_cast<std::size_t>(s)]), std::abs(w.newest(N)));
+      const Scalar tol = Scalar(16) * std::numeric_limits<Scalar>::epsilon() * std::max(t_abs * g.inv_h, Scalar(1));
+      bool match = std::abs(f.inv_h - g.inv_h) <= tol * g.inv_h;
+      match = match && f.m == m;
+      for (int i = 0; i < m && match; ++i)
+        match = std::abs(f.tau[static_cast<std::size_t>(i)] - (w.t[static_cast<std::size_t>(s + i)] - g.tc) * g.inv_h) <= tol;
+      if (match) {
+        cache_use_[static_cast<std::size_t>(slot)] = stamp_;
+        return kJointCount + slot;
+      }
+      if (cache_use_[static_cast<std::size_t>(slot)] == stamp_) return -1;  // jitter between two groups of one push
+      cache_use_[static_cast<std::size_t>(slot)] = stamp_;
+    } else {
+      slot = victim;  // least recently used (never one used by this push: 32 > 13 groups)
+      cache_pattern_[static_cast<std::size_t>(slot)] = pattern;
+      cache_use_[static_cast<std::size_t>(slot)] = stamp_;
+    }
+    factorise(w, g, factors_[static_cast<std::size_t>(kJointCount + slot)]);
+    return kJointCount + slot;
+  }
+
+  void factorise(const JointWindow& w, const Group& g, Factor& f) noexcept {
+    const int s = w.start(params_.window), m = w.count;
+    for (int i = 0; i < m; ++i) f.tau[static_cast<std::size_t>(i)] = (w.t[static_cast<std::size_t>(s + i)] - g.tc) * g.inv_h;
+    factor_fresh(m, g.inv_h, f);
+  }
+
   // Normal matrix of Eq. 3 in normalised time, A = sum_i phi(tau_i) phi(tau_i)' + w h^-3 G,
   // and its Cholesky factor. A is positive definite: m >= order + 1 distinct times.
-  void factorise(int joint, Group& g) const noexcept {
-    const JointWindow& w = windows_[static_cast<std::size_t>(joint)];
-    const int N = params_.window;
-    const int s = w.start(N);
-    g.representative = joint;
-    g.m = w.count;
-    g.order = std::min(params_.order, g.m - 1);
-    const Scalar t0 = w.t[static_cast<std::size_t>(s)], t1 = w.t[static_cast<std::size_t>(s + g.m - 1)];
-    const Scalar h = g.m > 1 ? (t1 - t0) / Scalar(2) : Scalar(1);
-    g.tc = g.m > 1 ? (t0 + t1) / Scalar(2) : t0;
-    g.inv_h = Scalar(1) / h;
-    for (int i = 0; i < g.m; ++i)
-      g.tau[static_cast<std::size_t>(i)] = (w.t[static_cast<std::size_t>(s + i)] - g.tc) * g.inv_h;
-    dispatch(g.order + 1, [&](auto k) { factor_fixed<decltype(k)::value>(g); });
+  void factor_fresh(int m, Scalar inv_h, Factor& f) noexcept {
+    f.m = m;
+    f.order = std::min(params_.order, m - 1);
+    f.inv_h = inv_h;
+    ++fresh_;
+    dispatch(f.order + 1, [&](auto k) { factor_fixed<decltype(k)::value>(f); });
   }
 
   // Calls f(std::integral_constant<int, K>) for the runtime K in [1, kK]: the small dense
@@ -268,7 +402,7 @@ class PolynomialPredictor {
   }
 
   template <int K>
-  void factor_fixed(Group& g) const noexcept {
+  void factor_fixed(Factor& g) const noexcept {
     // A_ab = sum_i tau_i^(a+b) (Hankel): accumulate the 2K-1 power sums, not K^2 products.
     Scalar power_sum[2 * K - 1] = {};
     for (int i = 0; i < g.m; ++i) {
@@ -311,10 +445,11 @@ class PolynomialPredictor {
 
   // kappa = V A^-1 d^k phi(t)/dt^k: the window weights that give the model (derivative) at t.
   void kernel(const Group& g, Scalar t, int derivative, Scalar* kappa) const noexcept {
-    dispatch(g.order + 1, [&](auto k) { kernel_fixed<decltype(k)::value>(g, t, derivative, kappa); });
+    const Factor& f = factor_of(g);
+    dispatch(f.order + 1, [&](auto k) { kernel_fixed<decltype(k)::value>(f, g, t, derivative, kappa); });
   }
   template <int K>
-  static void kernel_fixed(const Group& g, Scalar t, int derivative, Scalar* kappa) noexcept {
+  static void kernel_fixed(const Factor& f, const Group& g, Scalar t, int derivative, Scalar* kappa) noexcept {
     const Scalar tau = (t - g.tc) * g.inv_h;
     Scalar x[K];
     // phi or its time derivative: d/dt tau^k = k tau^(k-1) / h
@@ -329,11 +464,11 @@ class PolynomialPredictor {
     Scalar y[K];
     for (int a = 0; a < K; ++a) {
       Scalar sum = 0;
-      for (int c = 0; c < K; ++c) sum += g.Ainv[a][c] * x[c];
+      for (int c = 0; c < K; ++c) sum += f.Ainv[a][c] * x[c];
       y[a] = sum;
     }
-    for (int i = 0; i < g.m; ++i) {  // Horner: kappa_i = sum_k tau_i^k y_k
-      const Scalar ti = g.tau[static_cast<std::size_t>(i)];
+    for (int i = 0; i < f.m; ++i) {  // Horner: kappa_i = sum_k tau_i^k y_k
+      const Scalar ti = f.tau[static_cast<std::size_t>(i)];
       Scalar v = y[K - 1];
       for (int k = K - 2; k >= 0; --k) v = v * ti + y[k];
       kappa[i] = v;
@@ -345,20 +480,26 @@ class PolynomialPredictor {
     out.valid.reset();
     if (!std::isfinite(t)) return false;
     const int N = params_.window;
-    alignas(16) Scalar kappa[MaxWindow];
-    for (int g = 0; g < group_count_; ++g) {
+    alignas(16) Scalar kappa[kJointCount][MaxWindow];
+    bool computed[kJointCount] = {};
+    for (int j = 0; j < kJointCount; ++j) {  // one pass over the joints, one kernel per group
+      const int g = group_of_[static_cast<std::size_t>(j)];
+      if (g < 0) continue;
+      const JointWindow& w = windows_[static_cast<std::size_t>(j)];
+      if (t - w.newest(N) > max_gap_) continue;
       const Group& grp = groups_[static_cast<std::size_t>(g)];
-      bool computed = false;
-      for (int j = 0; j < kJointCount; ++j) {
-        if (group_of_[static_cast<std::size_t>(j)] != g) continue;
-        const JointWindow& w = windows_[static_cast<std::size_t>(j)];
-        if (t - w.newest(N) > max_gap_) continue;
-        if (!computed) kernel(grp, t, derivative, kappa), computed = true;
-        const Eigen::Map<const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>> k(kappa, grp.m);
-        const int st = w.start(N);
-        for (int a = 0; a < 3; ++a) out.positions(a, j) = w.p.col(a).segment(st, grp.m).dot(k);
-        out.valid.set(static_cast<std::size_t>(j));
+      Scalar* k = kappa[g];
+      if (!computed[g]) kernel(grp, t, derivative, k), computed[g] = true;
+      const int m = factor_of(grp).m, st = w.start(N);
+      for (int a = 0; a < 3; ++a) {
+        const Scalar* s = w.p.col(a).data() + st;
+        Scalar sum0 = 0, sum1 = 0;  // two chains: the dot product is latency bound otherwise
+        int i = 0;
+        for (; i + 1 < m; i += 2) sum0 += s[i] * k[i], sum1 += s[i + 1] * k[i + 1];
+        if (i < m) sum0 += s[i] * k[i];
+        out.positions(a, j) = sum0 + sum1;
       }
+      out.valid.set(static_cast<std::size_t>(j));
     }
     return out.valid.any();
   }
@@ -369,7 +510,12 @@ class PolynomialPredictor {
   std::array<JointWindow, kJointCount> windows_{};
   std::array<Group, kJointCount> groups_{};
   std::array<signed char, kJointCount> group_of_{};
+  std::array<Factor, kFactors> factors_{};
+  std::array<std::uint64_t, kFactorCacheSize> cache_pattern_{};  // 0 = empty entry
+  std::array<std::uint64_t, kFactorCacheSize> cache_use_{};      // push stamp of the last use
+  std::uint64_t stamp_ = 0;
   int group_count_ = 0;
+  int fresh_ = 0;
   Scalar last_time_ = 0;
 };
 
