@@ -27,7 +27,7 @@
 //    normalised time a window depends only on its pattern of samples and on h, so at a
 //    steady frame rate the same patterns recur: the full window every frame, and a
 //    window with a hole at position p whenever some joint missed a frame p samples ago.
-//    A fixed table (kFactorCacheSize entries, least recently used replaced) keyed by the
+//    A fixed hash table (kFactorCacheSize entries, 4 probes, least recently used replaced) keyed by the
 //    pattern holds tau, h and A^-1; an entry is reused only if every tau and h agree
 //    with the current window's to within 16 ulp of its timestamps (tau tolerance
 //    16 eps max(|t_0|, |t_N|) / h), i.e. a hit is the exact fit of timestamps that
@@ -149,8 +149,10 @@ class PolynomialPredictor {
   using Params = PolynomialPredictorParams;
   static constexpr int kMaxWindow = MaxWindow;
   static constexpr int kMaxOrder = MaxOrder;
-  /// Entries of the cross-frame factorisation table (more than the 13 groups one frame can use).
-  static constexpr int kFactorCacheSize = 32;
+  /// Entries of the cross-frame factorisation table (a power of two; ~0.8 kB each for the
+  /// default capacities): at 5 % misses per joint and frame, 64 entries reuse ~75 % of the groups.
+  static constexpr int kCacheBits = 6;
+  static constexpr int kFactorCacheSize = 1 << kCacheBits;
 
   explicit PolynomialPredictor(const Params& params = {}) : params_(params) {
     params_.validate(MaxWindow, MaxOrder);
@@ -241,7 +243,7 @@ class PolynomialPredictor {
  private:
   static constexpr int kK = MaxOrder + 1;  // coefficients
   static constexpr int kFactors = kJointCount + kFactorCacheSize;
-  static_assert(kFactorCacheSize > kJointCount, "an entry in use this frame must never be the one replaced");
+  static constexpr int kProbes = 4;  // entries a pattern may occupy (lookup cost vs conflicts)
   using TimeArray = std::array<Scalar, 2 * MaxWindow>;
 
   struct JointWindow {
@@ -343,13 +345,18 @@ class PolynomialPredictor {
   int cached_factor(const JointWindow& w, const Group& g) noexcept {
     const int N = params_.window, s = w.start(N), m = w.count;
     const std::uint64_t pattern = g.mask >> detail::count_trailing_zeros64(g.mask);  // newest sample at bit 0
-    int slot = -1, victim = 0;
-    for (int c = 0; c < kFactorCacheSize; ++c) {
+    // open addressing: the pattern's home slot and the next kProbes - 1 (Fibonacci hash)
+    const int home = static_cast<int>((pattern * 0x9E3779B97F4A7C15ull) >> (64 - kCacheBits));
+    int slot = -1, victim = -1;
+    for (int q = 0; q < kProbes; ++q) {
+      const int c = (home + q) & (kFactorCacheSize - 1);
       if (cache_pattern_[static_cast<std::size_t>(c)] == pattern) {
         slot = c;
         break;
       }
-      if (cache_use_[static_cast<std::size_t>(c)] < cache_use_[static_cast<std::size_t>(victim)]) victim = c;
+      if (cache_use_[static_cast<std::size_t>(c)] != stamp_ &&
+          (victim < 0 || cache_use_[static_cast<std::size_t>(c)] < cache_use_[static_cast<std::size_t>(victim)]))
+        victim = c;
     }
     if (slot >= 0) {
       const Factor& f = factors_[static_cast<std::size_t>(kJointCount + slot)];
@@ -366,7 +373,8 @@ class PolynomialPredictor {
       if (cache_use_[static_cast<std::size_t>(slot)] == stamp_) return -1;  // jitter between two groups of one push
       cache_use_[static_cast<std::size_t>(slot)] = stamp_;
     } else {
-      slot = victim;  // least recently used (never one used by this push: 32 > 13 groups)
+      if (victim < 0) return -1;  // every probed entry is in use by this push
+      slot = victim;              // the least recently used of the probed entries
       cache_pattern_[static_cast<std::size_t>(slot)] = pattern;
       cache_use_[static_cast<std::size_t>(slot)] = stamp_;
     }
@@ -420,15 +428,21 @@ class PolynomialPredictor {
     }
     // Cholesky A = L L', then A^-1 = L^-T L^-1 kept explicitly: the per-query solve becomes
     // one dependency-free K x K product (A is small and well conditioned in normalised time).
-    Scalar L[K][K] = {}, Li[K][K] = {};
-    for (int a = 0; a < K; ++a)
-      for (int b = 0; b <= a; ++b) {
+    // Only the lower triangles are written and read. One division per pivot (its
+    // reciprocal, reused for the column and for L^-1) instead of one per entry.
+    Scalar L[K][K], Li[K][K];
+    for (int b = 0; b < K; ++b) {
+      Scalar d = A[b][b];
+      for (int c = 0; c < b; ++c) d -= L[b][c] * L[b][c];
+      L[b][b] = std::sqrt(std::max(d, std::numeric_limits<Scalar>::min()));
+      Li[b][b] = Scalar(1) / L[b][b];
+      for (int a = b + 1; a < K; ++a) {
         Scalar sum = A[a][b];
         for (int c = 0; c < b; ++c) sum -= L[a][c] * L[b][c];
-        L[a][b] = (a == b) ? std::sqrt(std::max(sum, std::numeric_limits<Scalar>::min())) : sum / L[b][b];
+        L[a][b] = sum * Li[b][b];
       }
+    }
     for (int a = 0; a < K; ++a) {
-      Li[a][a] = Scalar(1) / L[a][a];
       for (int b = 0; b < a; ++b) {
         Scalar sum = 0;
         for (int c = b; c < a; ++c) sum += L[a][c] * Li[c][b];
