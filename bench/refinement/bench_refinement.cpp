@@ -218,6 +218,100 @@ void BM_NaivePerCoordinate(benchmark::State& state) {
   report(state, ns);
 }
 
+// What one window costs to factorise, K = 6 (n = 5), m = 15: fresh (power sums, Cholesky,
+// L^-1, A^-1 as in the predictor) against a rank-k Cholesky downdate of an existing
+// factor followed by the same L^-1, A^-1. The downdate is only applicable when the base
+// window has the same normalisation and penalty interval (same first and last sample),
+// which a joint that missed frames never has (docs/refinement.md); measured to size the
+// idea. Downdate guard: a pivot r^2 = L_kk^2 - x_k^2 <= 1e-8 L_kk^2 means A lost
+// definiteness to rounding and the window would be factorised fresh.
+constexpr int kK6 = 6;
+struct Chol {
+  double L[kK6][kK6], Li[kK6][kK6], Ainv[kK6][kK6];
+};
+void chol_inverse(Chol& c) {
+  for (int a = 0; a < kK6; ++a) {
+    c.Li[a][a] = 1 / c.L[a][a];
+    for (int b = 0; b < a; ++b) {
+      double sum = 0;
+      for (int k = b; k < a; ++k) sum += c.L[a][k] * c.Li[k][b];
+      c.Li[a][b] = -sum * c.Li[a][a];
+    }
+  }
+  for (int a = 0; a < kK6; ++a)
+    for (int b = 0; b <= a; ++b) {
+      double sum = 0;
+      for (int k = a; k < kK6; ++k) sum += c.Li[k][a] * c.Li[k][b];
+      c.Ainv[a][b] = c.Ainv[b][a] = sum;
+    }
+}
+void factor_fresh(const double* tau, int m, double wh, Chol& c) {
+  double ps[2 * kK6 - 1] = {};
+  for (int i = 0; i < m; ++i) {
+    double p = 1;
+    for (int k = 0; k < 2 * kK6 - 1; ++k, p *= tau[i]) ps[k] += p;
+  }
+  double A[kK6][kK6];
+  for (int a = 0; a < kK6; ++a)
+    for (int b = 0; b <= a; ++b) A[a][b] = ps[a + b] + (a >= 2 && b >= 2 ? wh * act::detail::monomial_curvature_gram<double>(a, b) : 0);
+  for (int b = 0; b < kK6; ++b) {
+    double d = A[b][b];
+    for (int k = 0; k < b; ++k) d -= c.L[b][k] * c.L[b][k];
+    c.L[b][b] = std::sqrt(d);
+    for (int a = b + 1; a < kK6; ++a) {
+      double sum = A[a][b];
+      for (int k = 0; k < b; ++k) sum -= c.L[a][k] * c.L[b][k];
+      c.L[a][b] = sum / c.L[b][b];
+    }
+  }
+  chol_inverse(c);
+}
+// L L' - x x' (hyperbolic rotations); false when a pivot gets small (caller refactorises).
+bool downdate(Chol& c, double tau) {
+  double x[kK6];
+  x[0] = 1;
+  for (int k = 1; k < kK6; ++k) x[k] = x[k - 1] * tau;
+  for (int k = 0; k < kK6; ++k) {
+    const double l = c.L[k][k], r2 = l * l - x[k] * x[k];
+    if (r2 <= 1e-8 * l * l) return false;
+    const double r = std::sqrt(r2), cs = r / l, sn = x[k] / l;
+    c.L[k][k] = r;
+    for (int a = k + 1; a < kK6; ++a) {
+      c.L[a][k] = (c.L[a][k] - sn * x[a]) / cs;
+      x[a] = cs * x[a] - sn * c.L[a][k];
+    }
+  }
+  return true;
+}
+void BM_WindowFactor(benchmark::State& state) {
+  const int removed = static_cast<int>(state.range(0));  // -1 = fresh
+  double tau[16];
+  for (int i = 0; i < 16; ++i) tau[i] = -1 + 2.0 * i / 15;
+  const double wh = 200 / std::pow(7.5 / 30, 3);
+  Chol base, c;
+  factor_fresh(tau, 16, wh, base);
+  std::vector<double> ns;
+  ns.reserve(static_cast<std::size_t>(state.max_iterations));
+  int fallbacks = 0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    if (removed < 0) {
+      factor_fresh(tau, 15, wh, c);
+    } else {
+      c = base;
+      bool ok = true;
+      for (int r = 0; r < removed && ok; ++r) ok = downdate(c, tau[3 + 5 * r]);
+      if (ok) chol_inverse(c);
+      else factor_fresh(tau, 15, wh, c), ++fallbacks;
+    }
+    benchmark::DoNotOptimize(c.Ainv[0]);
+    const auto t1 = std::chrono::steady_clock::now();
+    ns.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count());
+  }
+  report(state, ns);
+  state.counters["fallbacks"] = fallbacks;
+}
+
 // Same timing harness around nothing: the clock's own cost, to subtract mentally.
 void BM_ClockOverhead(benchmark::State& state) {
   std::vector<double> ns;
@@ -237,5 +331,7 @@ BENCHMARK(BM_PolynomialRefiner)->Arg(0)->Arg(1)->Arg(5)->Iterations(200000)->Rep
 BENCHMARK(BM_PolynomialRefinerFromScratch)->Arg(0)->Arg(1)->Arg(5)->Iterations(200000)->Repetitions(3);
 BENCHMARK(BM_NaivePerCoordinate)->Arg(0)->Arg(1)->Arg(5)->Iterations(200000)->Repetitions(3);
 BENCHMARK(BM_KalmanRefiner)->Arg(1)->Iterations(200000)->Repetitions(3);
+// -1 = fresh factorisation, k = rank-k downdate of an existing factor (+ the same inverse)
+BENCHMARK(BM_WindowFactor)->Arg(-1)->Arg(1)->Arg(2)->Iterations(200000)->Repetitions(3);
 BENCHMARK(BM_ClockOverhead)->Iterations(200000)->Repetitions(3);
 BENCHMARK_MAIN();

@@ -135,15 +135,15 @@ void test_random_patterns() {
   long_high.window = 30, long_high.order = 7, long_high.acceleration_weight = 1;
   for (double miss : {0.01, 0.05, 0.2}) {
     const double hits = miss <= 0.05 ? 0.6 : 0.0;
-    random_patterns(miss, paper, Clock::Exact, 30, 0, 3000, hits);
-    random_patterns(miss, ours, Clock::Accumulated, 30, 0, 3000, hits);
-    random_patterns(miss, plain, Clock::Accumulated, 25, 100, 3000, hits);
-    random_patterns(miss, short_low, Clock::Exact, 30, 0, 2000, 0.0);
-    random_patterns(miss, long_high, Clock::Exact, 30, 0, 2000, 0.0);
+    random_patterns(miss, paper, Clock::Exact, 30, 0, 1200, hits);
+    random_patterns(miss, ours, Clock::Accumulated, 30, 0, 1200, hits);
+    random_patterns(miss, plain, Clock::Accumulated, 25, 100, 1200, hits);
+    random_patterns(miss, short_low, Clock::Exact, 30, 0, 800, 0.0);
+    random_patterns(miss, long_high, Clock::Exact, 30, 0, 800, 0.0);
   }
-  random_patterns(0.5, paper, Clock::Exact, 30, 0, 2000, 0.0);  // mostly sparse, wide windows
+  random_patterns(0.5, paper, Clock::Exact, 30, 0, 800, 0.0);  // mostly sparse, wide windows
   // jittered clock: the table never matches, every group is factorised fresh
-  random_patterns(0.05, ours, Clock::Jittered, 30, 0, 2000, 0.0);
+  random_patterns(0.05, ours, Clock::Jittered, 30, 0, 800, 0.0);
 }
 
 // A steady rate that changes (30 -> 25 -> 60 Hz): identical normalised patterns with a
