@@ -27,12 +27,14 @@
 //    normalised time a window depends only on its pattern of samples and on h, so at a
 //    steady frame rate the same patterns recur: the full window every frame, and a
 //    window with a hole at position p whenever some joint missed a frame p samples ago.
-//    A fixed hash table (kFactorCacheSize entries, 4 probes, least recently used replaced) keyed by the
-//    pattern holds tau, h and A^-1; an entry is reused only if every tau and h agree
-//    with the current window's to within 16 ulp of its timestamps (tau tolerance
-//    16 eps max(|t_0|, |t_N|) / h), i.e. a hit is the exact fit of timestamps that
-//    differ from the given ones by at most 16 ulp, below the rounding that any real
-//    clock's timestamps carry. Jittered timestamps simply miss and are factorised fresh.
+//    A fixed hash table (kFactorCacheSize entries, 4 probes, least recently used
+//    replaced) keyed by the pattern holds tau, h and A^-1; an entry is reused only if
+//    every tau and h agree with the current window's to within 16 ulp of its timestamps
+//    (tau tolerance 16 eps max(|t_0|, |t_N|) / h, h relative), i.e. a hit is the exact
+//    fit of timestamps that differ from the given ones by at most 16 ulp, below the
+//    rounding any real clock's timestamps carry. h must be checked: two frame rates give
+//    the same normalised times but different penalties w / h^3. Jittered timestamps
+//    simply miss and are factorised fresh. Memory: ~0.8 kB per entry (default capacities).
 //    (A rank-1 Cholesky downdate of the full window's factor does not apply: a joint
 //    that missed a frame has a window reaching one sample further back, so its
 //    normalisation t_c, h and its penalty interval differ from the full window's, and
@@ -118,15 +120,6 @@ Scalar monomial_curvature_gram(int j, int k) noexcept {
   return Scalar(j * (j - 1) * k * (k - 1)) * Scalar(2) / Scalar(j + k - 3);
 }
 
-inline int popcount64(std::uint64_t x) noexcept {
-#if defined(__GNUC__) || defined(__clang__)
-  return __builtin_popcountll(x);
-#else
-  int c = 0;
-  for (; x != 0; x &= x - 1) ++c;
-  return c;
-#endif
-}
 inline int count_trailing_zeros64(std::uint64_t x) noexcept {  // x != 0
 #if defined(__GNUC__) || defined(__clang__)
   return __builtin_ctzll(x);
