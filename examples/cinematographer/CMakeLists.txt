@@ -1,0 +1,1 @@
+act_add_example(example_cinematographer main.cpp MOCAP)

@@ -1,0 +1,57 @@
+// The whole ACT loop in someone else's 25 Hz flight stack: each camera frame, hand the
+// measured 3D skeleton (W = ENU, per-joint validity) and the state of the trajectory being
+// flown to the Cinematographer, fly the segment it returns (or keep the current one), and
+// point the gimbal. Here the "perception" is a CMU clip: ACT_MOCAP_DIR/35_17.amc, a runner
+// coming straight at the drone, the case where act's look-ahead escape keeps the 2 m sphere.
+#include <act/cinematographer/cinematographer.hpp>
+#include <act/mocap/load.hpp>
+#include <act/mocap/resample.hpp>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+
+namespace cin = act::cinematographer;
+
+int main() {
+  const char* dir = std::getenv("ACT_MOCAP_DIR");
+  if (dir == nullptr || !std::filesystem::exists(std::filesystem::path(dir) / "35_17.amc")) {
+    std::printf("set ACT_MOCAP_DIR to the CMU clips (35_17.amc)\n");
+    return 77;  // skipped
+  }
+  const auto clip = act::mocap::resample(act::mocap::load_clip(std::filesystem::path(dir) / "35_17.amc"), 25.0);
+
+  cin::CinematographerParams<double> params;  // the paper's values; act's retreat and escape on
+  cin::Cinematographer<double> cine(params);  // validates once; update() never throws or allocates
+  cin::CinematographerOutput<double> out;
+
+  // The drone hovers 4 m in front of the runner's first position, 1.5 m above its centre.
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  act::centroid(clip.frames[0], centre);
+  act::planning::DroneState<double> drone;
+  drone.position = centre + Eigen::Vector3d(0, -4, 1.5);
+  drone.yaw = act::frames::pi<double>() / 2;  // facing north, at the subject
+  act::planning::MinSnapSegment<double> flying;
+  double flying_since = 0, closest = 1e9;
+  bool have_segment = false;
+
+  for (std::size_t k = 0; k < clip.size(); ++k) {
+    const double t = clip.times[k];
+    if (have_segment) drone = flying.state(t - flying_since);  // your autopilot's tracked state
+    cine.update(t, clip.frames[k], drone, out);
+    if (out.has_segment()) {  // starts at t, continuous up to jerk with `drone`
+      flying = out.segment;
+      flying_since = t;
+      have_segment = true;
+    }
+    // your gimbal: out.gimbal_pitch (and out.gimbal_yaw for a 3-axis gimbal)
+    act::centroid(clip.frames[k], centre);
+    closest = std::min(closest, (drone.position - centre).norm());
+    std::printf("t=%4.2f %-14s plan=%-24s clearance ahead %5.2f m  distance %4.2f m  gimbal %5.1f deg\n", t,
+                std::string(cin::to_string(out.status)).c_str(), act::planning::to_string(out.plan_status),
+                out.predicted_clearance, (drone.position - centre).norm(), out.gimbal_pitch * 180 / act::frames::pi<double>());
+  }
+  std::printf("closest approach to the runner's centre: %.2f m (safety radius %.1f m)\n", closest,
+              params.planning.safety_radius);
+  return closest >= params.planning.safety_radius ? 0 : 1;
+}
