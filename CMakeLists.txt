@@ -34,6 +34,27 @@ target_link_libraries(act_core INTERFACE Eigen3::Eigen)
 set(ACT_EXPORTED_COMPONENTS core)
 install(TARGETS act_core EXPORT act-core-targets)
 
+# act::mavlink: the MAVLink v2 codec (framing, CRC, the messages act uses). C++17 standard library only.
+add_library(act_mavlink INTERFACE)
+add_library(act::mavlink ALIAS act_mavlink)
+set_target_properties(act_mavlink PROPERTIES EXPORT_NAME mavlink)
+target_include_directories(act_mavlink INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(act_mavlink INTERFACE cxx_std_17)
+list(APPEND ACT_EXPORTED_COMPONENTS mavlink)
+install(TARGETS act_mavlink EXPORT act-mavlink-targets)
+
+# act::onboard: the drone side (autopilot transports, offboard session, failsafes). Adds POSIX
+# sockets/termios and threads to act::core + act::mavlink.
+find_package(Threads REQUIRED)
+add_library(act_onboard INTERFACE)
+add_library(act::onboard ALIAS act_onboard)
+set_target_properties(act_onboard PROPERTIES EXPORT_NAME onboard)
+target_link_libraries(act_onboard INTERFACE act_core act_mavlink Threads::Threads)
+list(APPEND ACT_EXPORTED_COMPONENTS onboard)
+install(TARGETS act_onboard EXPORT act-onboard-targets)
+
 if(ACT_WITH_OPENCV)
   # act::perception: stereo depth, OpenPose through cv::dnn, rendering. Adds OpenCV.
   find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d dnn)
@@ -61,7 +82,7 @@ endif()
 add_library(act_all INTERFACE)
 add_library(act::act ALIAS act_all)
 set_target_properties(act_all PROPERTIES EXPORT_NAME act)
-target_link_libraries(act_all INTERFACE act_core
+target_link_libraries(act_all INTERFACE act_core act_mavlink act_onboard
   $<$<BOOL:${ACT_WITH_OPENCV}>:act_perception> $<$<BOOL:${ACT_WITH_NLOPT}>:act_optimisation>)
 # (installed consumers get act::act from actConfig.cmake, built from the components found)
 
