@@ -4,6 +4,7 @@
 // point the gimbal. Here the "perception" is a CMU clip: ACT_MOCAP_DIR/35_17.amc, a runner
 // coming straight at the drone, the case where act's look-ahead escape keeps the 2 m sphere.
 #include <act/cinematographer/cinematographer.hpp>
+#include <act/planning/timed_plan.hpp>
 #include <act/mocap/load.hpp>
 #include <act/mocap/resample.hpp>
 
@@ -31,19 +32,15 @@ int main() {
   act::planning::DroneState<double> drone;
   drone.position = centre + Eigen::Vector3d(0, -4, 1.5);
   drone.yaw = act::frames::pi<double>() / 2;  // facing north, at the subject
-  act::planning::MinSnapSegment<double> flying;
-  double flying_since = 0, closest = 1e9;
-  bool have_segment = false;
+  act::planning::TimedPlan<double> plan;      // what the autopilot flies: sample plan.reference(t) at its rate
+  plan.hover(drone);
+  double closest = 1e9;
 
   for (std::size_t k = 0; k < clip.size(); ++k) {
-    const double t = clip.times[k];
-    if (have_segment) drone = flying.state(t - flying_since);  // your autopilot's tracked state
+    const double t = clip.times[k];  // capture time of this skeleton; here the plan also starts then
+    drone = plan.reference(t);       // the reference being tracked (not the estimate)
     cine.update(t, clip.frames[k], drone, out);
-    if (out.has_segment()) {  // starts at t, continuous up to jerk with `drone`
-      flying = out.segment;
-      flying_since = t;
-      have_segment = true;
-    }
+    if (out.has_segment()) plan.replace(out.segment, out.start_time);  // continuous up to jerk with `drone`
     // your gimbal: out.gimbal_pitch (and out.gimbal_yaw for a 3-axis gimbal)
     act::centroid(clip.frames[k], centre);
     closest = std::min(closest, (drone.position - centre).norm());

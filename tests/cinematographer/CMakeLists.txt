@@ -1,2 +1,3 @@
 act_add_test(NAME test_cinematographer SOURCES test_cinematographer.cpp)
 act_add_test(NAME test_cinematographer_loop SOURCES test_cinematographer_loop.cpp MOCAP)
+act_add_test(NAME test_cinematographer_latency SOURCES test_cinematographer_latency.cpp)

@@ -128,7 +128,8 @@ enum class CinematographerStatus : std::uint8_t {
   plan_rejected,       ///< no segment (see plan_status): keep flying the current one
   view_skipped,        ///< held view and replan_held_views == false: keep flying the current one
   no_subject,          ///< too few joints after refinement and no model: keep flying, gimbal held
-  rejected_time,       ///< t not finite or not after the previous frame: nothing changed
+  rejected_time,       ///< t_capture not finite or not after the previous frame, or now not finite,
+                       ///< before t_capture or before the previous frame's now: nothing changed
   invalid_drone_state, ///< NaN/inf in the drone state: nothing planned
 };
 
@@ -163,7 +164,9 @@ struct CinematographerOutput {
   viewpoint::ViewpointStatus view_status = viewpoint::ViewpointStatus::invalid_input;
   RefineCode refine_code = RefineCode::Ok;
   bool replan_tried = false;
-  planning::MinSnapSegment<Scalar> segment;  ///< valid when has_segment(status); starts at t
+  planning::MinSnapSegment<Scalar> segment;  ///< valid when has_segment(status); starts at start_time
+  /// s, absolute start of `segment`: the update's `now` (fly it with TimedPlan::replace(segment, start_time))
+  Scalar start_time = 0;
   int retries = 0;                          ///< planner stretches (Sec. IV.B)
   /// Look-ahead (escape_on_danger): verdict, the predicted clearance (m) of the plan before
   /// any escape (+inf when not checked), and the escape search's status when one ran.
@@ -204,6 +207,7 @@ class Cinematographer {
 
   /// Forgets every history (refiner windows, speed estimate, previous viewpoint, gimbal).
   void reset(Scalar gimbal_pitch = 0) noexcept {
+    last_now_ = -std::numeric_limits<Scalar>::infinity();
     refiner_.reset();
     selector_.reset();
     guard_.reset();
@@ -211,10 +215,22 @@ class Cinematographer {
     pan_ = std::numeric_limits<Scalar>::quiet_NaN();
   }
 
-  /// One frame. `t` the measurement time (s, increasing), `measured` the 3D skeleton in W
-  /// with per-joint validity, `drone` the state of the trajectory being flown at t.
-  /// noexcept, no allocation; the result always has a finite gimbal pitch.
+  /// One frame, planned at the instant it was measured (no perception latency: the
+  /// simulator's model). Same as update(t, measured, t, drone, out).
   void update(Scalar t, const Frame& measured, const State& drone, Output& out) noexcept {
+    update(t, measured, t, drone, out);
+  }
+
+  /// One frame with perception latency (the flight seam, docs/onboard.md):
+  ///  * `t_capture` the time the skeleton was measured (the stereo pair's capture stamp; s,
+  ///    strictly increasing): the refiner's window and the subject's motion are on this clock;
+  ///  * `now` (>= t_capture, non-decreasing) the time the new segment starts: the subject is
+  ///    predicted from t_capture to now + 1/camera_rate for the viewpoint and to now for the
+  ///    safety sphere, and out.segment starts at now (out.start_time);
+  ///  * `drone` the state at `now` of the plan being flown (TimedPlan::reference(now)), the
+  ///    reference the autopilot tracks, not its estimate (timed_plan.hpp says why).
+  /// noexcept, no allocation; the result always has a finite gimbal pitch.
+  void update(Scalar t_capture, const Frame& measured, Scalar now, const State& drone, Output& out) noexcept {
     out.status = CinematographerStatus::no_subject;
     // Reasons of this frame only: a field the frame does not reach must not keep last frame's.
     out.plan_status = planning::PlanStatus::invalid_input;
@@ -230,20 +246,27 @@ class Cinematographer {
     out.gimbal_yaw = std::isfinite(pan_) ? pan_ : drone.yaw;
     out.refined_joints = 0;
     out.model_joints = 0;
+    out.start_time = now;
     if (!drone.all_finite()) {
       out.status = CinematographerStatus::invalid_drone_state;
       return;
     }
-    // 1. Refine.
-    const RefineStatus rs = refiner_.update(t, measured, refined_);
+    // A plan starts at `now`: never before the measurement, never before the last plan.
+    if (!std::isfinite(now) || !(now >= t_capture) || now < last_now_) {
+      out.status = CinematographerStatus::rejected_time;
+      return;
+    }
+    // 1. Refine (on the capture clock).
+    const RefineStatus rs = refiner_.update(t_capture, measured, refined_);
     out.refine_code = rs.code;
     if (!rs.ok()) {
       out.status = CinematographerStatus::rejected_time;
       return;
     }
-    decide(t, drone, rs, out);
-    // 5. Look-ahead over the plan just decided (or the one being flown).
-    look_ahead(p_.escape_on_danger, guard_, guard_result_, t, Scalar(1) / p_.camera_rate_hz, drone,
+    last_now_ = now;
+    decide(t_capture, now, drone, rs, out);
+    // 5. Look-ahead over the plan just decided (or the one being flown), from now.
+    look_ahead(p_.escape_on_danger, guard_, guard_result_, now, Scalar(1) / p_.camera_rate_hz, drone,
                CinematographerStatus::escape, p_.gimbal_min_pitch, p_.gimbal_max_pitch, gimbal_, pan_, out);
   }
 
@@ -269,13 +292,14 @@ class Cinematographer {
   }
 
   /// Steps 2-4: predict, select the viewpoint, re-plan (with the retreat and the fallback).
-  void decide(Scalar t, const State& drone, const RefineStatus& rs, Output& out) noexcept {
+  /// `t` is the capture time of the refined pose, `now` the start of the plan.
+  void decide(Scalar t, Scalar now, const State& drone, const RefineStatus& rs, Output& out) noexcept {
     out.refined_joints = static_cast<int>(refined_.valid.count());
     for (JointRefinement r : rs.joints) out.model_joints += uses_model(r) ? 1 : 0;
 
-    // 2. Predict the next frame (the model may be missing at start-up: then the refined pose).
+    // 2. Predict the next frame after now (the model may be missing at start-up: then the refined pose).
     const Scalar dt = Scalar(1) / p_.camera_rate_hz;
-    if (!refiner_.predict(t + dt, predicted_) || static_cast<int>(predicted_.valid.count()) < p_.min_refined_joints)
+    if (!refiner_.predict(now + dt, predicted_) || static_cast<int>(predicted_.valid.count()) < p_.min_refined_joints)
       predicted_ = refined_;
     Vec3 centre_now;
     if (static_cast<int>(predicted_.valid.count()) < p_.min_refined_joints || !centroid(refined_, centre_now)) {
@@ -297,9 +321,11 @@ class Cinematographer {
       if (!(s <= p_.max_subject_speed)) v = s > 0 && std::isfinite(s) ? Vec3(v * (p_.max_subject_speed / s)) : Vec3::Zero();
     }
     guard_.observe(t, centre_now, v);
+    // The safety sphere is certified from the plan's start: the subject there, at constant velocity.
+    centre_now += v * (now - t);
 
     // 3. Viewpoint of the predicted pose, from the current camera.
-    out.viewpoint = selector_.update(predicted_, t + dt, viewpoint::CameraState<Scalar>{drone.position, drone.yaw});
+    out.viewpoint = selector_.update(predicted_, now + dt, viewpoint::CameraState<Scalar>{drone.position, drone.yaw});
     out.view_status = out.viewpoint.status;
     const Vec3 centre_next = out.viewpoint.subject_centre;
     if (out.viewpoint.held && !p_.replan_held_views) {
@@ -395,6 +421,7 @@ class Cinematographer {
   }
 
   Params p_;
+  Scalar last_now_ = -std::numeric_limits<Scalar>::infinity();  ///< `now` of the last accepted frame
   Refiner refiner_;
   viewpoint::ViewpointSelector<Scalar> selector_;
   planning::Replanner<Scalar> planner_;           ///< the user's planning parameters without the fallback
