@@ -30,6 +30,12 @@
 //   counted (oversized); decode() reads the fields it knows and ignores the extra bytes.
 //   A shorter len is the sender's zero truncation: decode() zero-extends it.
 //
+// - Stalled candidates. A false STX whose header claims a long payload holds the frames behind
+//   it until enough bytes arrived to judge it (at most 280). On a quiet link that can take long,
+//   so a transport calls abandon() when no byte came for a while (act::onboard does after
+//   100 ms): the candidate at the head is given up (abandoned), its STX discarded and the rest
+//   scanned again; a real frame cut short by the sender is lost either way.
+//
 // Accounting: stats().bytes == frame_bytes + v1_bytes + discarded_bytes + buffered(), always.
 // push(), next(), parse() are noexcept and allocate nothing.
 #pragma once
@@ -58,6 +64,7 @@ struct ParserStats {
   std::uint64_t v1_frames{};        ///< valid MAVLink 1 frames skipped whole
   std::uint64_t v1_bytes{};         ///< bytes of those
   std::uint64_t v1_rejected{};      ///< MAVLink 1 candidates of an unknown id or with a bad checksum
+  std::uint64_t abandoned{};        ///< candidates given up by abandon() before they were complete
   std::uint64_t discarded_bytes{};  ///< bytes that belonged to no delivered or skipped frame
 };
 
@@ -74,6 +81,16 @@ class Parser {
 
   /// Continues with the bytes already buffered; true when that completed another frame.
   bool next() noexcept { return n_ >= need_ && n_ > 0 && process(); }
+
+  /// Gives up the incomplete candidate at the head of the buffer (see "Stalled candidates"):
+  /// its STX is discarded and the bytes after it are scanned again. True when that completed a
+  /// frame (then call next() until false). Call it while buffered() > 0 to drain everything.
+  bool abandon() noexcept {
+    if (n_ == 0) return false;
+    ++stats_.abandoned;
+    discard(1);
+    return process();
+  }
 
   /// Pushes data[0, n) and calls on_frame(const Frame&) for every frame completed, in order.
   /// Returns the number of frames.
