@@ -4,9 +4,11 @@
 // bytes and fake headers, damaged frames (bit flips, insertions, deletions, truncation), v1
 // frames and frames of unknown ids, feeds it in random chunks, and checks:
 //  - nothing crashes or hangs (bounded rounds; run under ASan/UBSan by the asan preset);
-//  - every intact frame comes out, in order, byte for byte (a 16-bit checksum can accept a
-//    false frame by chance, 1 in 65536 candidates of a known id; the test counts such extra
-//    frames and allows losing at most as many intact frames as it saw extra ones);
+//  - every intact frame comes out, in order, byte for byte. A 16-bit checksum accepts a false
+//    candidate of a known id by chance (1 in 65536), and an accepted false frame covers up to
+//    280 bytes, so a round with a false accept (a delivered frame that is not an intact one, or
+//    a v1 frame beyond those written) may lose up to 23 intact frames per false accept; a
+//    round without one must lose none. False accepts must not exceed four times that rate;
 //  - the counters add up: bytes == frame_bytes + v1_bytes + discarded_bytes + buffered, frames
 //    equals what was delivered, v1 and signed counts equal what was written.
 #include <array>
@@ -23,7 +25,7 @@ using namespace act::mavlink;
 int main() {
   constexpr int rounds = 3000;
   constexpr int segments_per_round = 120;
-  std::uint64_t total_bytes = 0, total_frames = 0, total_intact = 0, total_lost = 0, total_extra = 0;
+  std::uint64_t total_bytes = 0, total_frames = 0, total_intact = 0, total_lost = 0, total_extra = 0, total_false = 0;
   ParserStats sum{};
   for (int round = 0; round < rounds; ++round) {
     test::StreamGen gen(0xC0FFEEu + static_cast<std::uint64_t>(round));
@@ -69,19 +71,24 @@ int main() {
         j = k + 1;
       }
     }
-    const std::size_t extra = out.size() + lost - gen.intact.size();
-    if (lost > extra) std::fprintf(stderr, "round %d: lost %zu intact frames (extra %zu)\n", round, lost, extra);
-    ACT_CHECK(lost <= extra);
-
     const ParserStats& s = p.stats();
+    // false accepts: delivered frames that are not intact ones, and v1 frames beyond those written
+    const std::size_t extra = out.size() + lost - gen.intact.size();
+    const std::size_t v1_off = s.v1_frames > gen.intact_v1 ? s.v1_frames - gen.intact_v1 : gen.intact_v1 - s.v1_frames;
+    const std::size_t false_accepts = extra + v1_off;
+    if (false_accepts == 0) {  // then nothing may be lost and the counts are exact
+      if (lost != 0) std::fprintf(stderr, "round %d: lost %zu intact frames without a false accept\n", round, lost);
+      ACT_CHECK(lost == 0);
+      ACT_CHECK(s.v1_frames == gen.intact_v1);
+      ACT_CHECK(s.signed_frames == gen.intact_signed);
+    } else {  // a false frame covers at most 280 bytes, so at most 280 / 12 intact frames
+      ACT_CHECK(lost <= false_accepts * (max_frame_length / 12));
+    }
     ACT_CHECK(s.bytes == gen.bytes.size());
     ACT_CHECK(s.bytes == s.frame_bytes + s.v1_bytes + s.discarded_bytes + p.buffered());
     ACT_CHECK(s.frames == out.size());
     ACT_CHECK(p.buffered() == 0);
-    if (extra == 0) {
-      ACT_CHECK(s.v1_frames == gen.intact_v1);
-      ACT_CHECK(s.signed_frames == gen.intact_signed);
-    }
+    total_false += false_accepts;
     std::uint64_t out_bytes = 0;
     for (const auto& f : out) out_bytes += f.size();
     ACT_CHECK(out_bytes == s.frame_bytes);
@@ -108,6 +115,11 @@ int main() {
       static_cast<unsigned long long>(sum.unknown_id), static_cast<unsigned long long>(sum.bad_incompat),
       static_cast<unsigned long long>(sum.v1_frames), static_cast<unsigned long long>(sum.v1_rejected),
       static_cast<unsigned long long>(sum.signed_frames), static_cast<unsigned long long>(sum.discarded_bytes));
+  // false accepts happen at the rate a 16-bit checksum allows (1 in 65536 candidates judged by
+  // their checksum), not more: at most four times that, plus four
+  const double judged = static_cast<double>(sum.bad_crc + sum.v1_rejected);
+  std::printf("false accepts %llu (expected about %.1f)\n", static_cast<unsigned long long>(total_false), judged / 65536.0);
+  ACT_CHECK(static_cast<double>(total_false) <= 4.0 * judged / 65536.0 + 4.0);
   // the loop exercised every rejection path
   ACT_CHECK(sum.bad_crc > 0 && sum.unknown_id > 0 && sum.bad_incompat > 0 && sum.v1_frames > 0 &&
             sum.v1_rejected > 0 && sum.signed_frames > 0);
