@@ -23,4 +23,18 @@ if [ "${#missing[@]}" -gt 0 ]; then
   $SUDO apt-get update -qq
   $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
+
+# Node.js and node-mavlink: the implementation act did not write, which tests/mavlink checks the
+# MAVLink codec against byte for byte (pinned in tests/mavlink/node/package-lock.json). Debian's
+# nodejs/npm when no node is installed (node 18 and 20 both work); npm ci only when the lock
+# file changed since the last install.
+if ! { command -v node >/dev/null 2>&1 || command -v nodejs >/dev/null 2>&1; } || ! command -v npm >/dev/null 2>&1; then
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends nodejs npm
+fi
+NODE_DIR="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)/tests/mavlink/node"
+if ! cmp -s "$NODE_DIR/package-lock.json" "$NODE_DIR/node_modules/.act-installed-lock.json" 2>/dev/null; then
+  (cd "$NODE_DIR" && npm ci --no-audit --no-fund --loglevel=error >/dev/null)
+  cp "$NODE_DIR/package-lock.json" "$NODE_DIR/node_modules/.act-installed-lock.json"
+fi
 echo "act: all dependencies installed"
