@@ -48,12 +48,12 @@ install(TARGETS act_mavlink EXPORT act-mavlink-targets)
 # act::onboard: the drone side (autopilot transports, offboard session, failsafes). Adds POSIX
 # sockets/termios and threads to act::core + act::mavlink.
 find_package(Threads REQUIRED)
-add_library(act_onboard INTERFACE)
-add_library(act::onboard ALIAS act_onboard)
-set_target_properties(act_onboard PROPERTIES EXPORT_NAME onboard)
-target_link_libraries(act_onboard INTERFACE act_core act_mavlink Threads::Threads)
+add_library(act_onboard_lib INTERFACE)
+add_library(act::onboard ALIAS act_onboard_lib)
+set_target_properties(act_onboard_lib PROPERTIES EXPORT_NAME onboard)
+target_link_libraries(act_onboard_lib INTERFACE act_core act_mavlink Threads::Threads)
 list(APPEND ACT_EXPORTED_COMPONENTS onboard)
-install(TARGETS act_onboard EXPORT act-onboard-targets)
+install(TARGETS act_onboard_lib EXPORT act-onboard-targets)
 
 if(ACT_WITH_OPENCV)
   # act::perception: stereo depth, OpenPose through cv::dnn, rendering. Adds OpenCV.
@@ -82,7 +82,7 @@ endif()
 add_library(act_all INTERFACE)
 add_library(act::act ALIAS act_all)
 set_target_properties(act_all PROPERTIES EXPORT_NAME act)
-target_link_libraries(act_all INTERFACE act_core act_mavlink act_onboard
+target_link_libraries(act_all INTERFACE act_core act_mavlink act_onboard_lib
   $<$<BOOL:${ACT_WITH_OPENCV}>:act_perception> $<$<BOOL:${ACT_WITH_NLOPT}>:act_optimisation>)
 # (installed consumers get act::act from actConfig.cmake, built from the components found)
 

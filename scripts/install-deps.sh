@@ -11,6 +11,8 @@ PKGS=(
   libopencv-dev            # act::perception, rendering (images, video, drawing)
   libnlopt-cxx-dev         # act::optimisation
   libcli11-dev             # apps: command lines
+  nlohmann-json3-dev       # apps and tests: summary.json of act_onboard / act_vehicle_sim
+  graphviz                 # docs/: the offboard state diagram (dot)
   libbenchmark-dev         # bench/
   gnuplot-nox              # plots in docs/
   python3 python3-numpy python3-onnx   # perception test: builds a tiny OpenPose-layout ONNX model

@@ -88,11 +88,10 @@ class OffboardSession {
     if (pf.segment == nullptr || pf.plan_version != plan_version_) return;  // planned from a plan since replaced
     if (state_ != SessionState::filming && state_ != SessionState::geofence_hold) return;
     if (!segment_in_fence(*pf.segment)) {
+      // Refused: the plan being flown stays (it was inside, and ends hovering inside), so the
+      // vehicle holds without a jump in its reference; the next segment inside resumes filming.
       ++stats_.segments_refused;
-      if (state_ == SessionState::filming) {
-        hold_here(pf.now);
-        enter(SessionState::geofence_hold, EventReason::target_outside_geofence, pf.now);
-      }
+      if (state_ == SessionState::filming) enter(SessionState::geofence_hold, EventReason::target_outside_geofence, pf.now);
       return;
     }
     if (!plan_.replace(*pf.segment, pf.now)) return;

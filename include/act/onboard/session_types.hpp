@@ -28,7 +28,8 @@ enum class SessionState : std::uint8_t {
   waiting_for_handover,  ///< airborne: streaming a hold at the vehicle so OFFBOARD / GUIDED is accepted
   requesting_offboard,   ///< DO_SET_MODE sent, waiting for the HEARTBEAT to report the mode
   filming,               ///< in control: streaming the plan
-  geofence_hold,         ///< failsafe: a target outside the geofence was refused; holding inside
+  geofence_hold,         ///< failsafe: a segment leaving the geofence was refused (the plan flown, inside, is kept),
+                         ///< or the vehicle itself left it (holding inside)
   subject_lost_hold,     ///< failsafe: subject lost > subject_hold_after_s; holding at the reference
   planner_stall_hold,    ///< failsafe: no camera-loop frame > planner_stall_s; holding (for stall_hold_s)
   exit_hold,             ///< SIGINT / SIGTERM: holding for exit_hold_s

@@ -1,0 +1,10 @@
+# act_onboard: the example app on the drone (MAVLink to PX4 / ArduPilot, the cinematographer, failsafes).
+find_package(CLI11 CONFIG QUIET)
+find_package(nlohmann_json 3 QUIET)
+if(NOT CLI11_FOUND OR NOT nlohmann_json_FOUND)
+  message(STATUS "act: act_onboard needs CLI11 and nlohmann_json; skipped")
+  return()
+endif()
+add_executable(act_onboard main.cpp)
+target_link_libraries(act_onboard PRIVATE act::core act::onboard CLI11::CLI11 nlohmann_json::nlohmann_json act_warnings)
+install(TARGETS act_onboard RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

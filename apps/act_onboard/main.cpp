@@ -1,0 +1,417 @@
+// act_onboard: the example app on the drone. Connects to a PX4 / ArduPilot autopilot over
+// MAVLink v2 (UDP or serial), takes over in offboard / guided mode when the pilot allows it
+// (or, with --arm, arms and takes off itself), films the subject with the ACT cinematographer,
+// streams its plan as setpoints at 50 Hz, aims the gimbal, and gives control back safely
+// whenever anything goes wrong (act::onboard::OffboardSession; docs/onboard.md).
+//
+// The subject here is a CMU MoCap clip replayed in real time (--subject-clip), placed like
+// act_sim's start, 4 m in front of the drone where filming starts, and seen through the
+// simulator's perception models (--perception perfect|stereo) from the vehicle's reported pose.
+//
+//   act_vehicle_sim &                                        (a simulated PX4-like vehicle)
+//   act_onboard --subject-clip 135_06 --handover request --log out
+//
+// Threads: the control loop (this thread: link in, session, setpoints out, status line) and
+// the camera loop (perception + Cinematographer at 25 Hz, outside the session's lock).
+#include <act/cinematographer/cinematographer.hpp>
+#include <act/mocap/load.hpp>
+#include <act/mocap/resample.hpp>
+#include <act/onboard/mavlink_connection.hpp>
+#include <act/onboard/offboard_session.hpp>
+#include <act/sim/clip_placement.hpp>
+#include <act/sim/clip_replay.hpp>
+#include <act/sim/metrics.hpp>
+#include <act/sim/perception_model.hpp>
+#include <act/viewpoint/view_descriptor.hpp>
+
+#include "onboard_log.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace fs = std::filesystem;
+namespace ob = act::onboard;
+namespace cin = act::cinematographer;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+std::atomic<int> g_signal{0};
+extern "C" void on_signal(int s) { g_signal.store(s); }
+
+double now_s() { return std::chrono::duration<double>(Clock::now().time_since_epoch()).count(); }
+
+struct Window {  // a fault injected over [start, start + length) of filming time
+  double start = -1, length = 0;
+  bool contains(double t) const { return start >= 0 && t >= start && t < start + length; }
+};
+
+Window parse_window(const std::string& s, const char* option) {
+  const auto colon = s.find(':');
+  Window w;
+  try {
+    if (colon == std::string::npos) throw std::invalid_argument("");
+    std::size_t a = 0, b = 0;
+    w.start = std::stod(s.substr(0, colon), &a);
+    w.length = std::stod(s.substr(colon + 1), &b);
+    if (a != colon || b != s.size() - colon - 1) throw std::invalid_argument("");
+  } catch (const std::exception&) {
+    throw CLI::ValidationError(option, "expects START:DURATION in seconds, e.g. 5:3, got '" + s + "'");
+  }
+  if (!(w.start >= 0) || !(w.length > 0) || !std::isfinite(w.start) || !std::isfinite(w.length))
+    throw CLI::ValidationError(option, "START must be >= 0 and DURATION > 0, finite");
+  return w;
+}
+
+fs::path resolve_clip(const std::string& arg) {
+  if (fs::is_regular_file(arg)) return arg;
+  const char* env = std::getenv("ACT_MOCAP_DIR");
+  if (env != nullptr && *env != '\0') {
+    for (const char* ext : {"", ".amc", ".bvh"}) {
+      const fs::path p = fs::path(env) / (arg + ext);
+      if (fs::is_regular_file(p)) return p;
+    }
+    throw CLI::ValidationError("--subject-clip", "'" + arg + "' is neither a file nor a clip in ACT_MOCAP_DIR=" + env);
+  }
+  throw CLI::ValidationError("--subject-clip", "'" + arg + "' is not a file, and ACT_MOCAP_DIR is not set to look it up by name");
+}
+
+bool best_view_axis(const act::SkeletonFrame<double>& f, Eigen::Vector3d& axis) {
+  const auto d = act::viewpoint::compute_view_descriptor(f);
+  if (!d.ok()) return false;
+  axis = d.best_view_axis();
+  return true;
+}
+
+struct Options {
+  std::string mavlink = "udpin:0.0.0.0:14540";
+  std::string autopilot = "px4";
+  std::string clip;
+  std::string perception = "perfect";
+  double perception_latency = 0;
+  double duration = 0;  // 0: the clip's length
+  std::string log_dir;
+  bool arm = false;
+  double takeoff_alt = 0;
+  std::string handover = "pilot";
+  std::string on_exit = "hold";
+  std::string gimbal = "auto";
+  double distance = 4.0;
+  double setpoint_rate = 50;
+  double fence_radius = 50, fence_max_alt = 30, fence_min_alt = 0.5;
+  double low_battery = 0.15;
+  double hold_after = 1, lost_after = 10;
+  double connect_timeout = 60;
+  int sysid = 1, compid = 191;
+  std::string status = "auto";
+  std::string stall_arg, dropout_arg;
+  std::uint64_t seed = 1;
+};
+
+struct Shared {  // what the two loops share, under `mutex`
+  std::mutex mutex;
+  ob::OffboardSession* session = nullptr;
+};
+
+// The camera loop: perception + Cinematographer, at the camera rate.
+class CameraLoop {
+ public:
+  CameraLoop(const Options& o, const act::sim::ClipReplay& clip, Shared& shared, OnboardLog& log)
+      : o_(o), clip_(clip), shared_(shared), log_(log), cine_(params(o)) {
+    if (o.perception == "stereo") {
+      act::sim::StereoNoiseParams np;
+      np.seed = o.seed;
+      perception_ = std::make_unique<act::sim::StereoPerception>(act::sim::StereoCameraModel{}, np);
+    } else {
+      perception_ = std::make_unique<act::sim::PerfectPerception>();
+    }
+    stall_ = o.stall_arg.empty() ? Window{} : parse_window(o.stall_arg, "--inject-planner-stall");
+    dropout_ = o.dropout_arg.empty() ? Window{} : parse_window(o.dropout_arg, "--inject-subject-dropout");
+  }
+
+  static cin::CinematographerParams<double> params(const Options& o) {
+    cin::CinematographerParams<double> p;  // the paper's values, act's retreat and escape
+    p.viewpoint.ground_z = 0;              // W's origin is home, on the ground
+    p.viewpoint.min_height = std::max(p.viewpoint.min_height, o.fence_min_alt + 0.3);  // inside the geofence
+    return p;
+  }
+
+  void run(const std::atomic<bool>& stop) {
+    const double period = 1.0 / cin::CinematographerParams<double>{}.camera_rate_hz;
+    double next = now_s();
+    bool stalled_once = false;
+    while (!stop.load()) {
+      next += period;
+      std::this_thread::sleep_until(Clock::time_point(std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(next))));
+      const double now = now_s();
+      if (now > next + period) next = now;  // behind (a stall): do not try to catch up
+      ob::PlanSnapshot snap;
+      {
+        std::lock_guard<std::mutex> lock(shared_.mutex);
+        snap = shared_.session->plan_snapshot(now);
+      }
+      ob::PlannerFrame pf;
+      pf.now = now;
+      pf.plan_version = snap.plan_version;
+      if (snap.filming && snap.filming_started >= 0) {
+        const double tf = now - snap.filming_started;
+        if (!stalled_once && stall_.contains(tf)) {  // fault injection: this loop stops for a while
+          stalled_once = true;
+          std::this_thread::sleep_for(std::chrono::duration<double>(stall_.length));
+          next = now_s();
+          continue;
+        }
+        frame(now, tf, snap, pf);
+      }
+      std::lock_guard<std::mutex> lock(shared_.mutex);
+      shared_.session->on_planner(pf);
+      if (placement_new_) log_.set_placement(placement_, snap.filming_started);
+      if (has_row_) log_.add_frame(row_);
+      placement_new_ = has_row_ = false;
+    }
+  }
+
+ private:
+  void frame(double now, double tf, const ob::PlanSnapshot& snap, ob::PlannerFrame& pf) {
+    if (!placed_) {  // the clip starts here: its first pose `distance` in front of the drone
+      placement_ = act::sim::place_in_front(clip_.frame(0), snap.estimate.position, snap.estimate.yaw, o_.distance);
+      placed_ = placement_new_ = true;
+      cine_.reset();
+    }
+    const double t_capture = now - o_.perception_latency;
+    const double clip_t = std::max(0.0, t_capture - snap.filming_started);
+    clip_.pose_at(clip_t, raw_);
+    placement_.apply(raw_, truth_);
+    if (dropout_.contains(tf)) {
+      measured_.valid.reset();
+      measured_.positions.setConstant(std::numeric_limits<double>::quiet_NaN());
+    } else {
+      perception_->measure(t_capture, truth_, snap.estimate.position, snap.estimate.yaw, measured_);
+    }
+    cine_.update(t_capture, measured_, now, snap.reference, out_);
+    pf.subject_seen = out_.status != cin::CinematographerStatus::no_subject &&
+                      out_.status != cin::CinematographerStatus::rejected_time;
+    pf.segment = out_.has_segment() ? &out_.segment : nullptr;
+    pf.gimbal_valid = true;
+    pf.gimbal_pitch = out_.gimbal_pitch;
+    pf.gimbal_yaw = out_.gimbal_yaw;
+    // Footage metrics from telemetry (the estimate), against the placed truth at now.
+    clip_.pose_at(std::max(0.0, now - snap.filming_started), raw_);
+    placement_.apply(raw_, truth_now_);
+    FrameRow& row = row_;
+    row = FrameRow{};
+    has_row_ = true;
+    row.t = now;
+    row.clip_t = now - snap.filming_started;
+    row.state = snap.state;
+    row.status = out_.status;
+    row.plan_status = out_.plan_status;
+    row.drone = snap.estimate.position;
+    row.reference = snap.reference.position;
+    Eigen::Vector3d c, axis;
+    if (act::centroid(truth_now_, c)) {
+      row.subject = c;
+      row.distance = (snap.estimate.position - c).norm();
+      if (best_view_axis(truth_now_, axis)) row.angle_deg = act::sim::angle_to_axis_deg(snap.estimate.position, c, axis);
+    }
+    row.gimbal_pitch = out_.gimbal_pitch;
+    row.gimbal_yaw = out_.gimbal_yaw;
+  }
+
+  const Options& o_;
+  const act::sim::ClipReplay& clip_;
+  Shared& shared_;
+  OnboardLog& log_;
+  cin::Cinematographer<double> cine_;
+  cin::CinematographerOutput<double> out_;
+  std::unique_ptr<act::sim::PerceptionModel> perception_;
+  act::sim::ClipPlacement placement_;
+  bool placed_ = false, placement_new_ = false, has_row_ = false;
+  FrameRow row_;
+  act::SkeletonFrame<double> raw_, truth_, truth_now_, measured_;
+  Window stall_, dropout_;
+};
+
+template <class M>
+void send(ob::MavlinkConnection& link, const M& m, OnboardLog& log, double t) {
+  const ob::SendStatus s = link.send(m);
+  if constexpr (std::is_same_v<M, act::mavlink::SetPositionTargetLocalNed>)
+    if (s == ob::SendStatus::sent) log.add_setpoint(t);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  CLI::App app{"act_onboard: ACT on the drone: MAVLink v2 to a PX4 / ArduPilot autopilot (docs/onboard.md)"};
+  app.option_defaults()->always_capture_default();
+  app.add_option("--mavlink", o.mavlink, "Link to the autopilot: udpin:HOST:PORT (PX4 SITL: udpin:0.0.0.0:14540), udpout:HOST:PORT, serial:DEVICE:BAUD");
+  app.add_option("--autopilot", o.autopilot, "px4 (OFFBOARD) or ardupilot (GUIDED)")->check(CLI::IsMember({"px4", "ardupilot"}));
+  app.add_option("--subject-clip", o.clip, "The subject: a CMU clip file, or a name in $ACT_MOCAP_DIR (e.g. 135_06)")->required();
+  app.add_option("--perception", o.perception, "perfect (the MoCap truth) or stereo (act_sim's stereo noise model, from the reported pose)")
+      ->check(CLI::IsMember({"perfect", "stereo"}));
+  app.add_option("--perception-latency", o.perception_latency, "s from a skeleton's capture to its use (the two-clock seam)")
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--duration", o.duration, "s of filming, then the --on-exit action (0: the clip's length)")->check(CLI::Range(0.0, 3600.0));
+  app.add_option("--log", o.log_dir, "Directory for summary.json, frames.csv and setpoints.csv");
+  app.add_flag("--arm", o.arm, "Arm (and take off with --takeoff-alt) and request offboard; otherwise the pilot does");
+  app.add_option("--takeoff-alt", o.takeoff_alt, "m above home to take off to (needs --arm)")->check(CLI::Range(0.0, 100.0));
+  app.add_option("--handover", o.handover, "pilot: wait for the pilot to select OFFBOARD/GUIDED; request: ask for it once airborne")
+      ->check(CLI::IsMember({"pilot", "request"}));
+  app.add_option("--on-exit", o.on_exit, "On SIGINT/SIGTERM or at the end: hold, then hand back (loiter) or land")
+      ->check(CLI::IsMember({"hold", "land"}));
+  app.add_option("--gimbal", o.gimbal, "auto (the manager if announced, else mount), manager (PX4: SET_ATTITUDE), pitchyaw (ArduPilot), mount, none")
+      ->check(CLI::IsMember({"auto", "manager", "pitchyaw", "mount", "none"}));
+  app.add_option("--start-distance", o.distance, "m: the clip's first pose is placed this far in front of the drone")->check(CLI::Range(2.5, 20.0));
+  app.add_option("--setpoint-rate", o.setpoint_rate, "Hz")->check(CLI::Range(5.0, 200.0));
+  app.add_option("--geofence-radius", o.fence_radius, "m from home")->check(CLI::Range(1.0, 10000.0));
+  app.add_option("--geofence-max-alt", o.fence_max_alt, "m above home")->check(CLI::Range(1.0, 1000.0));
+  app.add_option("--geofence-min-alt", o.fence_min_alt, "m above home (act's viewpoints stay 0.3 m above it)")->check(CLI::Range(0.0, 100.0));
+  app.add_option("--low-battery", o.low_battery, "Land at or below this fraction of battery (SYS_STATUS)")->check(CLI::Range(0.0, 0.99));
+  app.add_option("--subject-hold-after", o.hold_after, "s without the subject before holding")->check(CLI::Range(0.1, 60.0));
+  app.add_option("--subject-lost-after", o.lost_after, "s without the subject before landing")->check(CLI::Range(0.2, 600.0));
+  app.add_option("--connect-timeout", o.connect_timeout, "s to wait for the autopilot before giving up")->check(CLI::Range(1.0, 3600.0));
+  app.add_option("--sysid", o.sysid, "our MAVLink system id")->check(CLI::Range(1, 255));
+  app.add_option("--compid", o.compid, "our MAVLink component id (191: onboard computer)")->check(CLI::Range(1, 255));
+  app.add_option("--status", o.status, "The live status line: auto (on a terminal), line (one per second), none")
+      ->check(CLI::IsMember({"auto", "line", "none"}));
+  app.add_option("--seed", o.seed, "Seed of the stereo perception noise");
+  app.add_option("--inject-planner-stall", o.stall_arg, "Test: the camera loop stops at START s of filming for DURATION s (START:DURATION)");
+  app.add_option("--inject-subject-dropout", o.dropout_arg, "Test: perception sees nobody from START for DURATION s of filming (START:DURATION)");
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    // ---- validate everything before connecting to anything.
+    if (!o.stall_arg.empty()) parse_window(o.stall_arg, "--inject-planner-stall");
+    if (!o.dropout_arg.empty()) parse_window(o.dropout_arg, "--inject-subject-dropout");
+    if (o.takeoff_alt > 0 && !o.arm) throw CLI::ValidationError("--takeoff-alt", "needs --arm");
+    if (o.lost_after <= o.hold_after) throw CLI::ValidationError("--subject-lost-after", "must be > --subject-hold-after");
+    ob::OffboardParams sp;
+    sp.autopilot = o.autopilot == "px4" ? ob::AutopilotKind::px4 : ob::AutopilotKind::ardupilot;
+    sp.system_id = static_cast<std::uint8_t>(o.sysid);
+    sp.component_id = static_cast<std::uint8_t>(o.compid);
+    sp.setpoint_rate_hz = o.setpoint_rate;
+    sp.arm = o.arm;
+    sp.handover = o.arm || o.handover == "request" ? ob::Handover::request : ob::Handover::pilot;
+    sp.takeoff_altitude_m = o.takeoff_alt;
+    sp.on_exit = o.on_exit == "land" ? ob::ExitAction::land : ob::ExitAction::hold;
+    sp.gimbal = o.gimbal == "auto"       ? ob::GimbalProtocol::automatic
+                : o.gimbal == "manager"  ? ob::GimbalProtocol::manager_attitude
+                : o.gimbal == "pitchyaw" ? ob::GimbalProtocol::manager_pitchyaw
+                : o.gimbal == "mount"    ? ob::GimbalProtocol::mount_control
+                                         : ob::GimbalProtocol::none;
+    sp.geofence.max_distance_m = o.fence_radius;
+    sp.geofence.max_altitude_m = o.fence_max_alt;
+    sp.geofence.min_altitude_m = o.fence_min_alt;
+    sp.low_battery_fraction = o.low_battery;
+    sp.subject_hold_after_s = o.hold_after;
+    sp.subject_lost_after_s = o.lost_after;
+    ob::OffboardSession session(sp);  // validates (throws act::InvalidParameter naming the field)
+    const act::sim::ClipReplay clip(act::mocap::resample(act::mocap::load_clip(resolve_clip(o.clip)), 25.0));
+    const double film_s = o.duration > 0 ? o.duration : clip.duration();
+    OnboardLog log(o.log_dir, film_s);  // checks the directory is writable before anything flies
+
+    ob::MavlinkConnectionParams cp;
+    cp.url = o.mavlink;
+    cp.sysid = sp.system_id;
+    cp.compid = sp.component_id;
+    ob::MavlinkConnection link(cp);
+
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    Shared shared;
+    shared.session = &session;
+    CameraLoop camera(o, clip, shared, log);
+    std::atomic<bool> stop{false};
+    std::thread camera_thread([&] { camera.run(stop); });
+
+    const bool tty = o.status == "auto" ? isatty(STDOUT_FILENO) != 0 : o.status == "line";
+    const bool status_lines = o.status == "line" || (o.status == "auto" && !tty);
+    const bool status_tty = o.status == "auto" && tty;
+    const double t_start = now_s();
+    double next_status = t_start, finished_at = -1;
+    std::string exit_reason = "running";
+    ob::Outbox box;
+    ob::ReceivedFrame rx;
+    const double period = 1.0 / o.setpoint_rate;
+    double next_step = t_start;
+    while (true) {
+      const double t = now_s();
+      {
+        std::lock_guard<std::mutex> lock(shared.mutex);
+        while (link.poll(rx)) session.on_message(rx.frame, rx.received_s());
+        if (t >= next_step) {
+          session.step(t, box);
+          next_step = std::max(next_step + period, t - period);
+        } else {
+          box.clear();
+        }
+        if (g_signal.load() != 0 && !session.exit_requested()) {
+          session.request_exit(t);
+          exit_reason = g_signal.load() == SIGINT ? "sigint" : "sigterm";
+        }
+        const double fs0 = session.stats().filming_started;
+        if (fs0 >= 0 && t - fs0 >= film_s && !session.exit_requested()) {
+          session.request_exit(t);
+          exit_reason = "duration_elapsed";
+        }
+        if (session.state() == ob::SessionState::connecting && t - t_start > o.connect_timeout && fs0 < 0) {
+          exit_reason = "no_autopilot";
+          break;
+        }
+      }
+      for (const ob::OutMessage& m : box) std::visit([&](const auto& x) { send(link, x, log, t); }, m);
+      if (t >= next_status) {
+        next_status = t + (status_lines ? 1.0 : 0.25);
+        std::lock_guard<std::mutex> lock(shared.mutex);
+        const std::string line = status_line(session, log, t);
+        if (status_tty) std::printf("\r%-120s", line.c_str());
+        else if (status_lines) std::printf("%s\n", line.c_str());
+        std::fflush(stdout);
+      }
+      bool done;
+      {
+        std::lock_guard<std::mutex> lock(shared.mutex);
+        done = session.finished();
+        if (done && exit_reason == "running") exit_reason = std::string(to_string(session.state()));
+      }
+      if (done) {
+        if (finished_at < 0) finished_at = t;
+        if (t - finished_at > 0.5) break;  // a last heartbeat or two, then leave
+      }
+      const double wake = std::min(next_step, t + 0.005);
+      std::this_thread::sleep_until(Clock::time_point(std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(wake))));
+    }
+    stop.store(true);
+    camera_thread.join();
+    if (status_tty) std::printf("\n");
+    {
+      std::lock_guard<std::mutex> lock(shared.mutex);
+      log.finish(session, link.stats(), exit_reason, now_s());
+    }
+    std::printf("act_onboard: %s (state %s); %ld setpoints%s\n", exit_reason.c_str(),
+                std::string(to_string(session.state())).c_str(), session.stats().setpoints_sent,
+                o.log_dir.empty() ? "" : ("; wrote " + o.log_dir + "/summary.json, frames.csv, setpoints.csv").c_str());
+    return exit_reason == "no_autopilot" ? 2 : 0;
+  } catch (const CLI::Error& e) {
+    std::fprintf(stderr, "act_onboard: %s: %s\n", e.get_name().c_str(), e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "act_onboard: %s\n", e.what());
+    return 1;
+  }
+}

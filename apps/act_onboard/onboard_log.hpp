@@ -1,0 +1,169 @@
+// apps/act_onboard/onboard_log.hpp: what act_onboard records while it flies and writes when it
+// exits: DIR/summary.json, DIR/frames.csv (one row per camera frame while filming, like
+// act_sim's per-frame CSV, from telemetry), DIR/setpoints.csv (when each setpoint left).
+// Buffers are reserved at set-up for the expected flight, so recording does not allocate per
+// frame within that length (longer flights grow them, outside the session's lock).
+#pragma once
+
+#include <act/cinematographer/cinematographer.hpp>
+#include <act/onboard/mavlink_connection.hpp>
+#include <act/onboard/offboard_session.hpp>
+#include <act/sim/clip_placement.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <string>
+#include <vector>
+
+struct FrameRow {
+  double t = 0, clip_t = 0;
+  act::onboard::SessionState state = act::onboard::SessionState::connecting;
+  act::cinematographer::CinematographerStatus status = act::cinematographer::CinematographerStatus::no_subject;
+  act::planning::PlanStatus plan_status = act::planning::PlanStatus::invalid_input;
+  Eigen::Vector3d drone = Eigen::Vector3d::Zero(), reference = Eigen::Vector3d::Zero();
+  Eigen::Vector3d subject = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  double distance = std::numeric_limits<double>::quiet_NaN();
+  double angle_deg = std::numeric_limits<double>::quiet_NaN();
+  double gimbal_pitch = 0, gimbal_yaw = 0;
+};
+
+class OnboardLog {
+ public:
+  OnboardLog(const std::string& dir, double film_s) : dir_(dir) {
+    if (!dir_.empty()) {
+      std::filesystem::create_directories(dir_);
+      const std::filesystem::path probe = std::filesystem::path(dir_) / ".act_onboard_write_test";
+      std::ofstream f(probe);
+      if (!f) throw std::runtime_error("--log " + dir_ + ": cannot write there");
+      f.close();
+      std::filesystem::remove(probe);
+    }
+    const auto n = static_cast<std::size_t>((film_s + 60) * 30);
+    frames_.reserve(n);
+    setpoints_.reserve(n * 3);
+  }
+
+  void set_placement(const act::sim::ClipPlacement& p, double filming_started) {
+    placement_ = p;
+    placed_ = true;
+    filming_started_ = filming_started;
+  }
+  void add_frame(const FrameRow& r) { frames_.push_back(r); }
+  void add_setpoint(double t) { setpoints_.push_back(t); }
+
+  double min_distance() const {
+    double m = std::numeric_limits<double>::infinity();
+    for (const FrameRow& r : frames_)
+      if (std::isfinite(r.distance)) m = std::min(m, r.distance);
+    return m;
+  }
+  double within30() const {
+    long n = 0, w = 0;
+    for (const FrameRow& r : frames_)
+      if (std::isfinite(r.angle_deg) && act::onboard::in_control(r.state)) {
+        ++n;
+        w += r.angle_deg <= 30.0;
+      }
+    return n ? double(w) / n : std::numeric_limits<double>::quiet_NaN();
+  }
+  const std::vector<FrameRow>& frames() const { return frames_; }
+
+  void finish(const act::onboard::OffboardSession& s, const act::onboard::ConnectionStats& link,
+              const std::string& exit_reason, double t_end) const {
+    if (dir_.empty()) return;
+    namespace fs = std::filesystem;
+    using nlohmann::json;
+    json j;
+    const auto& st = s.stats();
+    j["exit_reason"] = exit_reason;
+    j["final_state"] = std::string(to_string(s.state()));
+    j["offboard_entered"] = st.offboard_entered >= 0;
+    j["offboard_entered_t"] = st.offboard_entered;
+    j["filming_started_t"] = st.filming_started;
+    j["filming_started_autopilot_ms"] = st.filming_started_autopilot_ms;
+    j["setpoints_sent"] = st.setpoints_sent;
+    // Rate and gaps of the stream while act was in control (between the first and the last setpoint).
+    std::vector<double> gaps;
+    for (std::size_t i = 1; i < setpoints_.size(); ++i) gaps.push_back(setpoints_[i] - setpoints_[i - 1]);
+    std::vector<double> sorted = gaps;
+    std::sort(sorted.begin(), sorted.end());
+    j["setpoint_rate_median_hz"] = sorted.empty() ? 0.0 : 1.0 / sorted[sorted.size() / 2];
+    j["setpoint_gap_max_s"] = sorted.empty() ? 0.0 : sorted.back();
+    j["setpoint_gap_max_session_s"] = st.max_setpoint_gap;
+    j["segments_accepted"] = st.segments_accepted;
+    j["segments_refused"] = st.segments_refused;
+    j["gimbal_commands"] = st.gimbal_commands;
+    j["gimbal_protocol"] = std::string(to_string(s.gimbal_protocol()));
+    j["echo_matches"] = st.echo_matches;
+    j["echo_mismatches"] = st.echo_mismatches;
+    j["telemetry_rate_hz"] = s.telemetry_rate_hz();
+    j["home_ned"] = {s.local_frame().home_ned.x(), s.local_frame().home_ned.y(), s.local_frame().home_ned.z()};
+    if (placed_) {
+      j["placement"] = {{"yaw", placement_.yaw},
+                        {"pivot", {placement_.pivot.x(), placement_.pivot.y(), placement_.pivot.z()}},
+                        {"shift", {placement_.shift.x(), placement_.shift.y(), placement_.shift.z()}},
+                        {"frame", "W: ENU, origin at home_ned (the autopilot's local NED) on the ground"}};
+    }
+    j["min_distance_telemetry_m"] = frames_.empty() ? json(nullptr) : json(min_distance());
+    const double w30 = within30();
+    j["within30_telemetry"] = std::isfinite(w30) ? json(w30) : json(nullptr);
+    j["frames"] = frames_.size();
+    json ev = json::array();
+    for (const auto& e : s.events())
+      ev.push_back({{"t", e.t}, {"state", std::string(to_string(e.state))}, {"reason", std::string(to_string(e.reason))}});
+    j["events"] = ev;
+    j["events_dropped"] = s.events().dropped();
+    j["link"] = {{"frames_in", link.frames_in}, {"frames_out", link.frames_out}, {"queue_drops", link.queue_drops},
+                 {"bad_crc", link.parser.bad_crc}, {"unknown_id", link.parser.unknown_id}};
+    j["wall_time_s"] = t_end;
+    std::ofstream(fs::path(dir_) / "summary.json") << j.dump(2) << "\n";
+
+    std::ofstream f(fs::path(dir_) / "frames.csv");
+    f << "t,clip_t,state,status,plan_status,drone_x,drone_y,drone_z,ref_x,ref_y,ref_z,subject_x,subject_y,subject_z,"
+         "distance_m,angle_to_best_view_deg,gimbal_pitch,gimbal_yaw\n";
+    char buf[512];
+    for (const FrameRow& r : frames_) {
+      std::snprintf(buf, sizeof buf, "%.4f,%.4f,%s,%s,%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.3f,%.4f,%.4f\n",
+                    r.t, r.clip_t, std::string(to_string(r.state)).c_str(), std::string(to_string(r.status)).c_str(),
+                    act::planning::to_string(r.plan_status), r.drone.x(), r.drone.y(), r.drone.z(), r.reference.x(),
+                    r.reference.y(), r.reference.z(), r.subject.x(), r.subject.y(), r.subject.z(), r.distance,
+                    r.angle_deg, r.gimbal_pitch, r.gimbal_yaw);
+      f << buf;
+    }
+    std::ofstream g(fs::path(dir_) / "setpoints.csv");
+    g << "t\n";
+    for (double t : setpoints_) {
+      std::snprintf(buf, sizeof buf, "%.6f\n", t);
+      g << buf;
+    }
+  }
+
+ private:
+  std::string dir_;
+  std::vector<FrameRow> frames_;
+  std::vector<double> setpoints_;
+  act::sim::ClipPlacement placement_;
+  bool placed_ = false;
+  double filming_started_ = -1;
+};
+
+/// The one-line live status: mode, armed, link, subject, distance, plan status.
+inline std::string status_line(const act::onboard::OffboardSession& s, const OnboardLog& log, double t) {
+  char buf[256];
+  const auto& fr = log.frames();
+  const bool recent = !fr.empty() && t - fr.back().t < 0.5;
+  const double hb = s.estimate().position_received >= 0 ? t - s.estimate().position_received : -1;
+  std::snprintf(buf, sizeof buf, "%-20s mode=%08x %s link=%s subject=%s d=%5.2fm plan=%-22s sp=%ld",
+                std::string(to_string(s.state())).c_str(), s.autopilot_custom_mode(), s.armed() ? "armed" : "disarmed",
+                hb >= 0 && hb < 1.0 ? "ok" : "stale",
+                recent ? std::string(to_string(fr.back().status)).c_str() : "-",
+                recent ? fr.back().distance : std::nan(""),
+                recent ? act::planning::to_string(fr.back().plan_status) : "-", s.stats().setpoints_sent);
+  return buf;
+}
