@@ -1,5 +1,5 @@
 # One subdirectory per module; each owns its CMakeLists.txt.
-foreach(module core mocap refinement viewpoint planning cinematographer sim perception optimisation)
+foreach(module core mocap refinement viewpoint planning cinematographer sim vehicle perception optimisation)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

@@ -1,0 +1,1 @@
+act_add_test(NAME test_vehicle_multicopter SOURCES test_multicopter.cpp)
