@@ -55,6 +55,15 @@ target_link_libraries(act_onboard INTERFACE act_core act_mavlink Threads::Thread
 list(APPEND ACT_EXPORTED_COMPONENTS onboard)
 install(TARGETS act_onboard EXPORT act-onboard-targets)
 
+# act::vehicle: the simulated multicopter and autopilot emulator of act_vehicle_sim (physics,
+# PX4-structured controller, PX4 / ArduCopter mode logic over act::mavlink's messages).
+add_library(act_vehicle INTERFACE)
+add_library(act::vehicle ALIAS act_vehicle)
+set_target_properties(act_vehicle PROPERTIES EXPORT_NAME vehicle)
+target_link_libraries(act_vehicle INTERFACE act_core act_mavlink)
+list(APPEND ACT_EXPORTED_COMPONENTS vehicle)
+install(TARGETS act_vehicle EXPORT act-vehicle-targets)
+
 if(ACT_WITH_OPENCV)
   # act::perception: stereo depth, OpenPose through cv::dnn, rendering. Adds OpenCV.
   find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d dnn)
@@ -82,7 +91,7 @@ endif()
 add_library(act_all INTERFACE)
 add_library(act::act ALIAS act_all)
 set_target_properties(act_all PROPERTIES EXPORT_NAME act)
-target_link_libraries(act_all INTERFACE act_core act_mavlink act_onboard
+target_link_libraries(act_all INTERFACE act_core act_mavlink act_onboard act_vehicle
   $<$<BOOL:${ACT_WITH_OPENCV}>:act_perception> $<$<BOOL:${ACT_WITH_NLOPT}>:act_optimisation>)
 # (installed consumers get act::act from actConfig.cmake, built from the components found)
 
