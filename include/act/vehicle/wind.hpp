@@ -64,10 +64,13 @@ class Wind {
   /// Advances the gusts by dt (s) and returns the wind now (NED, m/s).
   Vec3 step(Scalar dt) noexcept {
     if (p_.gust_std > 0 && dt > 0) {
-      const Scalar phi = std::exp(-dt / p_.gust_tau);
-      const Scalar q = std::sqrt(std::max(Scalar(0), Scalar(1) - phi * phi));
+      if (dt != dt_) {  // the step's constants, once per step size
+        dt_ = dt;
+        phi_ = std::exp(-dt / p_.gust_tau);
+        q_ = std::sqrt(std::max(Scalar(0), Scalar(1) - phi_ * phi_));
+      }
       const Scalar s[3] = {p_.gust_std, p_.gust_std, p_.gust_std * p_.vertical_ratio};
-      for (int i = 0; i < 3; ++i) gust_[i] = phi * gust_[i] + s[i] * q * normal();
+      for (int i = 0; i < 3; ++i) gust_[i] = phi_ * gust_[i] + s[i] * q_ * normal();
     }
     return current();
   }
@@ -96,6 +99,7 @@ class Wind {
   Vec3 gust_ = Vec3::Zero();
   Scalar spare_ = 0;
   bool have_spare_ = false;
+  Scalar dt_ = -1, phi_ = 0, q_ = 0;
 };
 
 }  // namespace act::vehicle
