@@ -11,8 +11,10 @@
 //   act_vehicle_sim &                                        (a simulated PX4-like vehicle)
 //   act_onboard --subject-clip 135_06 --handover request --log out
 //
-// Threads: the control loop (this thread: link in, session, setpoints out, status line) and
-// the camera loop (perception + Cinematographer at 25 Hz, outside the session's lock).
+// Threads: the control loop (this thread, SCHED_FIFO when allowed: link in, session, setpoints
+// out, status line) owns the session; the camera loop (perception + Cinematographer at 25 Hz)
+// talks to it through a one-slot mailbox the control loop only ever try-locks, so a camera
+// thread preempted inside it can delay a setpoint by one 5 ms turn, never block the stream.
 #include <act/cinematographer/cinematographer.hpp>
 #include <act/mocap/load.hpp>
 #include <act/mocap/resample.hpp>
@@ -28,6 +30,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include <pthread.h>
+#include <sched.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -52,6 +56,15 @@ namespace {
 
 std::atomic<int> g_signal{0};
 extern "C" void on_signal(int s) { g_signal.store(s); }
+
+// The setpoint stream is a real-time job (PX4 drops out of offboard after COM_OF_LOSS_T without
+// it): the control loop asks for SCHED_FIFO, as flight software on a companion computer does.
+// Without the privilege (CAP_SYS_NICE) it runs at normal priority; summary.json says which.
+bool make_realtime(int priority) {
+  sched_param sp{};
+  sp.sched_priority = priority;
+  return pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) == 0;
+}
 
 double now_s() { return std::chrono::duration<double>(Clock::now().time_since_epoch()).count(); }
 
@@ -120,18 +133,26 @@ struct Options {
   std::string status = "auto";
   std::string stall_arg, dropout_arg;
   std::uint64_t seed = 1;
+  bool no_realtime = false;
 };
 
-struct Shared {  // what the two loops share, under `mutex`
+// What the two loops exchange. The camera loop locks; the control loop only try-locks.
+struct Mailbox {
   std::mutex mutex;
-  ob::OffboardSession* session = nullptr;
+  ob::PlanSnapshot snapshot;                  // control -> camera: the latest plan and state
+  bool frame_ready = false;                   // camera -> control: one frame, taken once
+  ob::PlannerFrame frame;
+  bool has_segment = false;
+  act::planning::MinSnapSegment<double> segment;
+  FrameRow last_row;                          // camera -> status line
 };
 
 // The camera loop: perception + Cinematographer, at the camera rate.
 class CameraLoop {
  public:
-  CameraLoop(const Options& o, const act::sim::ClipReplay& clip, Shared& shared, OnboardLog& log)
-      : o_(o), clip_(clip), shared_(shared), log_(log), cine_(params(o)) {
+  CameraLoop(const Options& o, const act::sim::ClipReplay& clip, Mailbox& mailbox, double film_s)
+      : o_(o), clip_(clip), mailbox_(mailbox), cine_(params(o)) {
+    rows_.reserve(static_cast<std::size_t>((film_s + 60) * 30));
     if (o.perception == "stereo") {
       act::sim::StereoNoiseParams np;
       np.seed = o.seed;
@@ -154,19 +175,20 @@ class CameraLoop {
     const double period = 1.0 / cin::CinematographerParams<double>{}.camera_rate_hz;
     double next = now_s();
     bool stalled_once = false;
+    ob::PlanSnapshot snap;
     while (!stop.load()) {
       next += period;
       std::this_thread::sleep_until(Clock::time_point(std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(next))));
       const double now = now_s();
       if (now > next + period) next = now;  // behind (a stall): do not try to catch up
-      ob::PlanSnapshot snap;
       {
-        std::lock_guard<std::mutex> lock(shared_.mutex);
-        snap = shared_.session->plan_snapshot(now);
+        std::lock_guard<std::mutex> lock(mailbox_.mutex);
+        snap = mailbox_.snapshot;
       }
       ob::PlannerFrame pf;
       pf.now = now;
       pf.plan_version = snap.plan_version;
+      has_row_ = false;
       if (snap.filming && snap.filming_started >= 0) {
         const double tf = now - snap.filming_started;
         if (!stalled_once && stall_.contains(tf)) {  // fault injection: this loop stops for a while
@@ -177,19 +199,27 @@ class CameraLoop {
         }
         frame(now, tf, snap, pf);
       }
-      std::lock_guard<std::mutex> lock(shared_.mutex);
-      shared_.session->on_planner(pf);
-      if (placement_new_) log_.set_placement(placement_, snap.filming_started);
-      if (has_row_) log_.add_frame(row_);
-      placement_new_ = has_row_ = false;
+      std::lock_guard<std::mutex> lock(mailbox_.mutex);
+      mailbox_.frame = pf;
+      mailbox_.has_segment = pf.segment != nullptr;
+      if (pf.segment != nullptr) mailbox_.segment = *pf.segment;
+      mailbox_.frame_ready = true;
+      if (has_row_) mailbox_.last_row = row_;
     }
+  }
+
+  /// After the loop has stopped: the placement and every frame recorded.
+  void write_to(OnboardLog& log) const {
+    if (placed_) log.set_placement(placement_, filming_started_);
+    for (const FrameRow& r : rows_) log.add_frame(r);
   }
 
  private:
   void frame(double now, double tf, const ob::PlanSnapshot& snap, ob::PlannerFrame& pf) {
     if (!placed_) {  // the clip starts here: its first pose `distance` in front of the drone
       placement_ = act::sim::place_in_front(clip_.frame(0), snap.estimate.position, snap.estimate.yaw, o_.distance);
-      placed_ = placement_new_ = true;
+      placed_ = true;
+      filming_started_ = snap.filming_started;
       cine_.reset();
     }
     const double t_capture = now - o_.perception_latency;
@@ -202,7 +232,7 @@ class CameraLoop {
     } else {
       perception_->measure(t_capture, truth_, snap.estimate.position, snap.estimate.yaw, measured_);
     }
-    cine_.update(t_capture, measured_, now, snap.reference, out_);
+    cine_.update(t_capture, measured_, now, snap.plan.reference(now), out_);
     pf.subject_seen = out_.status != cin::CinematographerStatus::no_subject &&
                       out_.status != cin::CinematographerStatus::rejected_time;
     pf.segment = out_.has_segment() ? &out_.segment : nullptr;
@@ -221,7 +251,7 @@ class CameraLoop {
     row.status = out_.status;
     row.plan_status = out_.plan_status;
     row.drone = snap.estimate.position;
-    row.reference = snap.reference.position;
+    row.reference = snap.plan.reference(now).position;
     Eigen::Vector3d c, axis;
     if (act::centroid(truth_now_, c)) {
       row.subject = c;
@@ -230,18 +260,20 @@ class CameraLoop {
     }
     row.gimbal_pitch = out_.gimbal_pitch;
     row.gimbal_yaw = out_.gimbal_yaw;
+    rows_.push_back(row);  // reserved for the flight at set-up
   }
 
   const Options& o_;
   const act::sim::ClipReplay& clip_;
-  Shared& shared_;
-  OnboardLog& log_;
+  Mailbox& mailbox_;
   cin::Cinematographer<double> cine_;
   cin::CinematographerOutput<double> out_;
   std::unique_ptr<act::sim::PerceptionModel> perception_;
   act::sim::ClipPlacement placement_;
-  bool placed_ = false, placement_new_ = false, has_row_ = false;
+  bool placed_ = false, has_row_ = false;
+  double filming_started_ = -1;
   FrameRow row_;
+  std::vector<FrameRow> rows_;
   act::SkeletonFrame<double> raw_, truth_, truth_now_, measured_;
   Window stall_, dropout_;
 };
@@ -290,6 +322,7 @@ int main(int argc, char** argv) {
   app.add_option("--status", o.status, "The live status line: auto (on a terminal), line (one per second), none")
       ->check(CLI::IsMember({"auto", "line", "none"}));
   app.add_option("--seed", o.seed, "Seed of the stereo perception noise");
+  app.add_flag("--no-realtime", o.no_realtime, "Do not ask for SCHED_FIFO for the control loop");
   app.add_option("--inject-planner-stall", o.stall_arg, "Test: the camera loop stops at START s of filming for DURATION s (START:DURATION)");
   app.add_option("--inject-subject-dropout", o.dropout_arg, "Test: perception sees nobody from START for DURATION s of filming (START:DURATION)");
   CLI11_PARSE(app, argc, argv);
@@ -333,63 +366,71 @@ int main(int argc, char** argv) {
 
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
-    Shared shared;
-    shared.session = &session;
-    CameraLoop camera(o, clip, shared, log);
+    Mailbox mailbox;
+    CameraLoop camera(o, clip, mailbox, film_s);
     std::atomic<bool> stop{false};
     std::thread camera_thread([&] { camera.run(stop); });
+    const bool realtime = !o.no_realtime && make_realtime(20);
 
-    const bool tty = o.status == "auto" ? isatty(STDOUT_FILENO) != 0 : o.status == "line";
+    const bool tty = o.status == "auto" && isatty(STDOUT_FILENO) != 0;
     const bool status_lines = o.status == "line" || (o.status == "auto" && !tty);
-    const bool status_tty = o.status == "auto" && tty;
     const double t_start = now_s();
     double next_status = t_start, finished_at = -1;
     std::string exit_reason = "running";
     ob::Outbox box;
     ob::ReceivedFrame rx;
+    ob::PlannerFrame pf;
+    act::planning::MinSnapSegment<double> segment;
+    FrameRow last_row;
     const double period = 1.0 / o.setpoint_rate;
     double next_step = t_start;
     while (true) {
       const double t = now_s();
+      while (link.poll(rx)) session.on_message(rx.frame, rx.received_s());
+      bool got_frame = false;
       {
-        std::lock_guard<std::mutex> lock(shared.mutex);
-        while (link.poll(rx)) session.on_message(rx.frame, rx.received_s());
-        if (t >= next_step) {
-          session.step(t, box);
-          next_step = std::max(next_step + period, t - period);
-        } else {
-          box.clear();
-        }
-        if (g_signal.load() != 0 && !session.exit_requested()) {
-          session.request_exit(t);
-          exit_reason = g_signal.load() == SIGINT ? "sigint" : "sigterm";
-        }
-        const double fs0 = session.stats().filming_started;
-        if (fs0 >= 0 && t - fs0 >= film_s && !session.exit_requested()) {
-          session.request_exit(t);
-          exit_reason = "duration_elapsed";
-        }
-        if (session.state() == ob::SessionState::connecting && t - t_start > o.connect_timeout && fs0 < 0) {
-          exit_reason = "no_autopilot";
-          break;
+        std::unique_lock<std::mutex> lock(mailbox.mutex, std::try_to_lock);
+        if (lock.owns_lock()) {
+          if (mailbox.frame_ready) {
+            pf = mailbox.frame;
+            if (mailbox.has_segment) segment = mailbox.segment;
+            pf.segment = mailbox.has_segment ? &segment : nullptr;
+            mailbox.frame_ready = false;
+            got_frame = true;
+          }
+          last_row = mailbox.last_row;
         }
       }
-      for (const ob::OutMessage& m : box) std::visit([&](const auto& x) { send(link, x, log, t); }, m);
-      if (t >= next_status) {
+      if (got_frame) session.on_planner(pf);
+      if (t >= next_step) {
+        session.step(t, box);
+        next_step = std::max(next_step + period, t - period);
+        for (const ob::OutMessage& m : box) std::visit([&](const auto& x) { send(link, x, log, t); }, m);
+        std::unique_lock<std::mutex> lock(mailbox.mutex, std::try_to_lock);
+        if (lock.owns_lock()) mailbox.snapshot = session.plan_snapshot(t);
+      }
+      if (g_signal.load() != 0 && !session.exit_requested()) {
+        session.request_exit(t);
+        exit_reason = g_signal.load() == SIGINT ? "sigint" : "sigterm";
+      }
+      const double fs0 = session.stats().filming_started;
+      if (fs0 >= 0 && t - fs0 >= film_s && !session.exit_requested()) {
+        session.request_exit(t);
+        exit_reason = "duration_elapsed";
+      }
+      if (session.state() == ob::SessionState::connecting && fs0 < 0 && t - t_start > o.connect_timeout) {
+        exit_reason = "no_autopilot";
+        break;
+      }
+      if (t >= next_status && o.status != "none") {
         next_status = t + (status_lines ? 1.0 : 0.25);
-        std::lock_guard<std::mutex> lock(shared.mutex);
-        const std::string line = status_line(session, log, t);
-        if (status_tty) std::printf("\r%-120s", line.c_str());
-        else if (status_lines) std::printf("%s\n", line.c_str());
+        const std::string line = status_line(session, last_row, t);
+        if (tty) std::printf("\r%-120s", line.c_str());
+        else std::printf("%s\n", line.c_str());
         std::fflush(stdout);
       }
-      bool done;
-      {
-        std::lock_guard<std::mutex> lock(shared.mutex);
-        done = session.finished();
-        if (done && exit_reason == "running") exit_reason = std::string(to_string(session.state()));
-      }
-      if (done) {
+      if (session.finished()) {
+        if (exit_reason == "running") exit_reason = std::string(to_string(session.state()));
         if (finished_at < 0) finished_at = t;
         if (t - finished_at > 0.5) break;  // a last heartbeat or two, then leave
       }
@@ -398,11 +439,9 @@ int main(int argc, char** argv) {
     }
     stop.store(true);
     camera_thread.join();
-    if (status_tty) std::printf("\n");
-    {
-      std::lock_guard<std::mutex> lock(shared.mutex);
-      log.finish(session, link.stats(), exit_reason, now_s());
-    }
+    if (tty) std::printf("\n");
+    camera.write_to(log);
+    log.finish(session, link.stats(), exit_reason, now_s(), realtime);
     std::printf("act_onboard: %s (state %s); %ld setpoints%s\n", exit_reason.c_str(),
                 std::string(to_string(session.state())).c_str(), session.stats().setpoints_sent,
                 o.log_dir.empty() ? "" : ("; wrote " + o.log_dir + "/summary.json, frames.csv, setpoints.csv").c_str());

@@ -2,7 +2,8 @@
 // exits: DIR/summary.json, DIR/frames.csv (one row per camera frame while filming, like
 // act_sim's per-frame CSV, from telemetry), DIR/setpoints.csv (when each setpoint left).
 // Buffers are reserved at set-up for the expected flight, so recording does not allocate per
-// frame within that length (longer flights grow them, outside the session's lock).
+// frame within that length. The setpoint times are recorded by the control loop; the frames
+// by the camera loop in its own buffer, handed over after it stopped.
 #pragma once
 
 #include <act/cinematographer/cinematographer.hpp>
@@ -46,7 +47,7 @@ class OnboardLog {
     }
     const auto n = static_cast<std::size_t>((film_s + 60) * 30);
     frames_.reserve(n);
-    setpoints_.reserve(n * 3);
+    setpoints_.reserve(n * 3);  // 50 Hz plus margin
   }
 
   void set_placement(const act::sim::ClipPlacement& p, double filming_started) {
@@ -75,13 +76,14 @@ class OnboardLog {
   const std::vector<FrameRow>& frames() const { return frames_; }
 
   void finish(const act::onboard::OffboardSession& s, const act::onboard::ConnectionStats& link,
-              const std::string& exit_reason, double t_end) const {
+              const std::string& exit_reason, double t_end, bool realtime) const {
     if (dir_.empty()) return;
     namespace fs = std::filesystem;
     using nlohmann::json;
     json j;
     const auto& st = s.stats();
     j["exit_reason"] = exit_reason;
+    j["control_loop_realtime"] = realtime;
     j["final_state"] = std::string(to_string(s.state()));
     j["offboard_entered"] = st.offboard_entered >= 0;
     j["offboard_entered_t"] = st.offboard_entered;
@@ -153,17 +155,15 @@ class OnboardLog {
   double filming_started_ = -1;
 };
 
-/// The one-line live status: mode, armed, link, subject, distance, plan status.
-inline std::string status_line(const act::onboard::OffboardSession& s, const OnboardLog& log, double t) {
+/// The one-line live status: state, mode, armed, link, subject, distance, plan status.
+inline std::string status_line(const act::onboard::OffboardSession& s, const FrameRow& last, double t) {
   char buf[256];
-  const auto& fr = log.frames();
-  const bool recent = !fr.empty() && t - fr.back().t < 0.5;
-  const double hb = s.estimate().position_received >= 0 ? t - s.estimate().position_received : -1;
-  std::snprintf(buf, sizeof buf, "%-20s mode=%08x %s link=%s subject=%s d=%5.2fm plan=%-22s sp=%ld",
+  const bool recent = t - last.t < 0.5;
+  const double age = s.estimate().position_received >= 0 ? t - s.estimate().position_received : -1;
+  std::snprintf(buf, sizeof buf, "%-20s mode=%08x %s link=%s subject=%s d=%5.2fm plan=%-24s setpoints=%ld",
                 std::string(to_string(s.state())).c_str(), s.autopilot_custom_mode(), s.armed() ? "armed" : "disarmed",
-                hb >= 0 && hb < 1.0 ? "ok" : "stale",
-                recent ? std::string(to_string(fr.back().status)).c_str() : "-",
-                recent ? fr.back().distance : std::nan(""),
-                recent ? act::planning::to_string(fr.back().plan_status) : "-", s.stats().setpoints_sent);
+                age >= 0 && age < 1.0 ? "ok" : "stale", recent ? std::string(to_string(last.status)).c_str() : "-",
+                recent ? last.distance : std::nan(""), recent ? act::planning::to_string(last.plan_status) : "-",
+                s.stats().setpoints_sent);
   return buf;
 }

@@ -160,6 +160,7 @@ class OffboardSession {
     s.filming = state_ == SessionState::filming || state_ == SessionState::geofence_hold;
     s.filming_started = stats_.filming_started;
     s.reference = plan_.reference(t);
+    s.plan = plan_;
     s.plan_version = plan_version_;
     s.estimate = estimate_;
     return s;

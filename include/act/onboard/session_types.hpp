@@ -7,6 +7,7 @@
 #include <act/onboard/local_frame.hpp>
 #include <act/planning/drone_state.hpp>
 #include <act/planning/min_snap_segment.hpp>
+#include <act/planning/timed_plan.hpp>
 
 #include <array>
 #include <cstddef>
@@ -218,12 +219,14 @@ struct PlannerFrame {
   double gimbal_yaw = 0;            ///< rad, ENU pan of the optical axis
 };
 
-/// What the camera loop plans from.
+/// What the camera loop plans from. A copy (fixed size, ~600 bytes): another thread may hold
+/// it and evaluate plan.reference(its own now).
 struct PlanSnapshot {
   SessionState state = SessionState::connecting;
   bool filming = false;               ///< the loop should run (segments are accepted)
   double filming_started = -1;        ///< s (< 0: not yet)
   planning::DroneState<double> reference;  ///< the plan's reference at the snapshot's time (W)
+  planning::TimedPlan<double> plan;   ///< the plan itself (reference at any time)
   std::uint64_t plan_version = 0;
   VehicleEstimate estimate;
 };
