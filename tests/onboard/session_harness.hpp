@@ -132,9 +132,9 @@ struct Harness {
         ned.z() = home.z() - 3.0;  // a quick climb to 3 m
         if (!ardupilot) main = mav::px4::MainMode::automatic, sub = mav::px4::AutoSubMode::loiter;
       }
-      if (c.command == mav::raw(mav::MavCmd::do_gimbal_manager_configure) && c.param1 == -2.0f) {
-        gimbal_primary_sysid = 1;
-        gimbal_primary_compid = 191;
+      if (c.command == mav::raw(mav::MavCmd::do_gimbal_manager_configure) && c.param1 >= 0) {
+        gimbal_primary_sysid = static_cast<std::uint8_t>(c.param1);
+        gimbal_primary_compid = static_cast<std::uint8_t>(c.param2);
       }
       if (c.command == mav::raw(mav::MavCmd::request_message) && c.param1 == 242.0f) send_home();
     }

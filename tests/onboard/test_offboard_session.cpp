@@ -379,7 +379,8 @@ int main() {
     h.gimbal_manager = true;
     TO_FILMING(h);
     h.run(1.0);
-    ACT_CHECK(h.sent.has_command(mav::MavCmd::do_gimbal_manager_configure));
+    const mav::CommandLong* cfg = h.sent.last_command(mav::MavCmd::do_gimbal_manager_configure);
+    ACT_CHECK(cfg && cfg->param1 == 1.0f && cfg->param2 == 191.0f);  // us, by id (-2 would be the autopilot)
     ACT_CHECK(h.session.gimbal_in_control());
     ACT_CHECK(!h.sent.gimbal_attitude.empty());
     const auto& q = h.sent.gimbal_attitude.back().q;

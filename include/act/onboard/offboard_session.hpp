@@ -481,7 +481,7 @@ class OffboardSession {
     if (k == HandBackKind::land) push_command(land_command(), CommandTag::hand_back, t);
     else push_command(mode_command(loiter_mode()), CommandTag::hand_back, t);
     if (gimbal_confirmed_ && (gimbal_ == GimbalProtocol::manager_attitude || gimbal_ == GimbalProtocol::manager_pitchyaw))
-      push_command(gimbal_configure(-3.0f), CommandTag::gimbal, t);  // -3: release control if ours
+      push_command(gimbal_configure(false), CommandTag::gimbal, t);
     hand_back_reason_ = why;
     mode_deadline_ = std::numeric_limits<double>::infinity();
     may_request_ = false;
@@ -557,7 +557,7 @@ class OffboardSession {
 
   void configure_gimbal(double t) noexcept {
     gimbal_configured_ = true;
-    push_command(gimbal_configure(-2.0f), CommandTag::gimbal_configure, t);  // -2: take primary control ourselves
+    push_command(gimbal_configure(true), CommandTag::gimbal_configure, t);
   }
 
   void measure_rates(double t) noexcept {
@@ -643,10 +643,12 @@ class OffboardSession {
       return {static_cast<float>(mavlink::px4::MainMode::automatic), static_cast<float>(mavlink::px4::AutoSubMode::loiter)};
     return {static_cast<float>(mavlink::ardupilot::CopterMode::loiter), 0.0f};
   }
-  mavlink::CommandLong gimbal_configure(float primary) const noexcept {
+  /// DO_GIMBAL_MANAGER_CONFIGURE: primary control to us (take) or released (-3: "remove control
+  /// if currently in control"). Not -2: that is the autopilot itself (missions), not the sender.
+  mavlink::CommandLong gimbal_configure(bool take) const noexcept {
     mavlink::CommandLong c = base_command(mavlink::MavCmd::do_gimbal_manager_configure);
-    c.param1 = primary;  // sysid in primary control (-2: the sender, -3: release if the sender)
-    c.param2 = primary;  // compid, same convention
+    c.param1 = take ? static_cast<float>(p_.system_id) : -3.0f;     // sysid in primary control
+    c.param2 = take ? static_cast<float>(p_.component_id) : -3.0f;  // compid
     c.param3 = -1.0f;    // secondary: unchanged
     c.param4 = -1.0f;
     c.param7 = 0.0f;     // all gimbal devices
