@@ -4,3 +4,31 @@ act_add_test(NAME test_onboard_local_frame SOURCES test_local_frame.cpp LIBS act
 act_add_test(NAME test_onboard_command_queue SOURCES test_command_queue.cpp LIBS act::onboard)
 act_add_test(NAME test_link SOURCES test_link.cpp LIBS act::onboard util)
 act_add_test(NAME test_mavlink_connection SOURCES test_mavlink_connection.cpp LIBS act::onboard util)
+
+# act_onboard in closed loop on loopback, in real time, judged from the vehicle's truth log.
+# The apps are defined after tests/, so this runs at the end of the top-level directory.
+function(act_onboard_closed_loop_tests)
+  if(NOT (TARGET act_onboard AND TARGET act_vehicle_sim AND TARGET act_sim AND ACT_MOCAP_DIR))
+    message(STATUS "act: the closed-loop onboard tests need act_onboard, act_vehicle_sim, act_sim and ACT_MOCAP_DIR; skipped")
+    return()
+  endif()
+  find_package(nlohmann_json 3 REQUIRED)
+  find_program(ACT_NODE NAMES node nodejs REQUIRED)
+  set(dir ${PROJECT_SOURCE_DIR}/tests/onboard)
+  add_executable(test_onboard_closed_loop ${dir}/test_onboard_closed_loop.cpp)
+  target_link_libraries(test_onboard_closed_loop PRIVATE act::core act_warnings nlohmann_json::nlohmann_json)
+  target_include_directories(test_onboard_closed_loop PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_compile_definitions(test_onboard_closed_loop PRIVATE
+    ACT_ONBOARD_BIN="$<TARGET_FILE:act_onboard>" ACT_VEHICLE_SIM_BIN="$<TARGET_FILE:act_vehicle_sim>"
+    ACT_SIM_BIN="$<TARGET_FILE:act_sim>" ACT_NODE_BIN="${ACT_NODE}"
+    ACT_NODE_AUTOPILOT="${dir}/node/autopilot.js"
+    ACT_TEST_WORK_DIR="${PROJECT_BINARY_DIR}/tests/onboard/closed_loop")
+  add_dependencies(test_onboard_closed_loop act_onboard act_vehicle_sim act_sim)
+  foreach(sc IN ITEMS "flight;135_06" "flight;35_17" sigkill subject_dropout pilot_takeover link_cut geofence low_battery sigint node_autopilot)
+    string(REPLACE ";" "_" name "${sc}")
+    add_test(NAME onboard_${name} COMMAND test_onboard_closed_loop ${sc})
+    set_tests_properties(onboard_${name} PROPERTIES ENVIRONMENT "ACT_MOCAP_DIR=${ACT_MOCAP_DIR}"
+                         LABELS "mocap;onboard;realtime" TIMEOUT 180 SKIP_RETURN_CODE 77)
+  endforeach()
+endfunction()
+cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR} CALL act_onboard_closed_loop_tests)
