@@ -18,6 +18,12 @@ if(ACT_BUILD_TESTS)
   add_test(NAME act_vehicle_sim_smoke
            COMMAND act_vehicle_sim_smoke $<TARGET_FILE:act_vehicle_sim> ${CMAKE_CURRENT_BINARY_DIR}/smoke)
   set_tests_properties(act_vehicle_sim_smoke PROPERTIES LABELS app TIMEOUT 60)
+  # Offboard over UDP with latency and a link cut: the 1 s rule, loss -> AUTO.LOITER, no return.
+  add_executable(act_vehicle_sim_offboard offboard_client.cpp)
+  target_link_libraries(act_vehicle_sim_offboard PRIVATE act::onboard act_warnings)
+  add_test(NAME act_vehicle_sim_offboard
+           COMMAND act_vehicle_sim_offboard $<TARGET_FILE:act_vehicle_sim> ${CMAKE_CURRENT_BINARY_DIR}/offboard)
+  set_tests_properties(act_vehicle_sim_offboard PROPERTIES LABELS app TIMEOUT 60)
   # Option validation: each bad value exits 1 with a message naming the option.
   foreach(case "--latency|nan" "--autopilot|inav" "--event|3:explode" "--start|1" "--battery-start|150"
                "--mavlink|tcp:1.2.3.4:5" "--gimbal|sony" "--offboard-loss-action|panic" "--wind|1,inf"

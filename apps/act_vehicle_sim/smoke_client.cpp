@@ -10,9 +10,7 @@
 //   act_vehicle_sim_smoke PATH_TO_act_vehicle_sim OUT_DIR
 #include <act/onboard/mavlink_connection.hpp>
 
-#include <sys/types.h>
-#include <sys/wait.h>
-#include <unistd.h>
+#include "client_util.hpp"
 
 #include <chrono>
 #include <cstdio>
@@ -27,13 +25,9 @@
 namespace m = act::mavlink;
 using clock_type = std::chrono::steady_clock;
 
-namespace {
+using act_vehicle_sim::client::check;
 
-int failures = 0;
-void check(bool ok, const std::string& what) {
-  std::cout << (ok ? "ok   " : "FAIL ") << what << "\n";
-  if (!ok) ++failures;
-}
+namespace {
 
 double seconds_since(clock_type::time_point t0) { return std::chrono::duration<double>(clock_type::now() - t0).count(); }
 
@@ -57,19 +51,10 @@ int main(int argc, char** argv) {
   const unsigned port = mav.link().local_port();
   const double duration = 6.0;
 
-  const pid_t pid = fork();
-  if (pid < 0) {
-    std::perror("fork");
-    return 2;
-  }
-  if (pid == 0) {
-    const std::string url = "udpout:127.0.0.1:" + std::to_string(port);
-    const std::string dur = std::to_string(duration);
-    execl(sim.c_str(), sim.c_str(), "--mavlink", url.c_str(), "--duration", dur.c_str(), "--truth-log", truth.c_str(),
-          "--summary", summary.c_str(), "--start-airborne", "3", "--quiet", static_cast<char*>(nullptr));
-    std::perror("execl");
-    _exit(127);
-  }
+  const pid_t pid = act_vehicle_sim::client::spawn(
+      sim, {"--mavlink", "udpout:127.0.0.1:" + std::to_string(port), "--duration", std::to_string(duration),
+            "--truth-log", truth, "--summary", summary, "--start-airborne", "3", "--quiet"});
+  if (pid < 0) return 2;
 
   const auto t0 = clock_type::now();
   bool got_heartbeat = false, heartbeat_ok = false, acked = false, ack_ok = false;
@@ -134,15 +119,14 @@ int main(int argc, char** argv) {
       if (mav.send(s) == act::onboard::SendStatus::sent) ++setpoints_sent;
       next_setpoint = now + 0.1;
     }
-    int status = 0;
-    if (waitpid(pid, &status, WNOHANG) == pid) {
-      check(WIFEXITED(status) && WEXITSTATUS(status) == 0, "act_vehicle_sim exits 0 at --duration");
+    int code = 0;
+    if (act_vehicle_sim::client::exited(pid, code)) {
+      check(code == 0, "act_vehicle_sim exits 0 at --duration");
       goto exited;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
-  kill(pid, SIGKILL);
-  waitpid(pid, nullptr, 0);
+  act_vehicle_sim::client::kill_child(pid);
   check(false, "act_vehicle_sim exits within --duration + 3 s");
 exited:
   check(got_heartbeat && heartbeat_ok, "HEARTBEAT from sysid 1 compid 1, quadrotor, PX4");
@@ -177,13 +161,9 @@ exited:
   check(rows > 0.9 * 100 * duration && rows <= 100 * duration + 1, "truth log at 100 Hz: " + std::to_string(rows) + " rows");
   check(last_row.find(",POSCTL,1,0,0,") != std::string::npos, "truth log: hovering in POSCTL, armed, not landed");
   // Summary.
-  std::ifstream sj(summary);
-  std::stringstream ss;
-  ss << sj.rdbuf();
-  const std::string js = ss.str();
+  const std::string js = act_vehicle_sim::client::read_file(summary);
   check(js.find("\"setpoints_received\":" + std::to_string(setpoints_sent)) != std::string::npos,
         "summary counts the " + std::to_string(setpoints_sent) + " set-points sent");
   check(js.find("\"final\":{\"mode\":\"POSCTL\"") != std::string::npos, "summary: final mode");
-  std::cout << (failures == 0 ? "PASSED" : "FAILED") << "\n";
-  return failures == 0 ? 0 : 1;
+  return act_vehicle_sim::client::finish();
 }
