@@ -57,6 +57,16 @@ int main() {
     for (int i = 0; i < 256; ++i) data[i] = static_cast<std::uint8_t>(i * 37 + 11);
     for (std::uint8_t b : data) bitwise = crc_accumulate(b, bitwise);
     ACT_CHECK(crc_accumulate(data, sizeof data, crc_init) == bitwise);
+    std::uint8_t longer[300];
+    for (int i = 0; i < 300; ++i) longer[i] = static_cast<std::uint8_t>(i * 91 + 7);
+    bool all_lengths = true;
+    for (std::size_t n = 0; n <= sizeof longer; ++n) {
+      std::uint16_t a = 0x1234, b = 0x1234;
+      for (std::size_t i = 0; i < n; ++i) a = crc_accumulate(longer[i], a);
+      b = crc_accumulate(longer, n, b);
+      all_lengths = all_lengths && a == b;
+    }
+    ACT_CHECK(all_lengths);
     static_assert(crc_calculate(check, sizeof check) == 0x6F91, "constexpr CRC");
   }
 

@@ -26,21 +26,33 @@ constexpr std::uint16_t crc_accumulate(std::uint8_t byte, std::uint16_t crc) noe
 }
 
 namespace detail {
-constexpr std::array<std::uint16_t, 256> make_crc_table() noexcept {
-  std::array<std::uint16_t, 256> t{};
-  for (unsigned i = 0; i < 256; ++i) t[i] = crc_accumulate(static_cast<std::uint8_t>(i), 0);
+// Slicing-by-4 tables: t[0][b] is the checksum state after byte b from state 0 (the classic
+// table, crc_accumulate(b, crc) == (crc >> 8) ^ t[0][(crc ^ b) & 0xFF]); t[k][b] is that state
+// after k more zero bytes. The CRC is linear in its state, so four bytes fold into four
+// lookups: crc' = t[3][x0] ^ t[2][x1] ^ t[1][b2] ^ t[0][b3] with x0, x1 the state's bytes
+// XOR b0, b1.
+constexpr std::array<std::array<std::uint16_t, 256>, 4> make_crc_tables() noexcept {
+  std::array<std::array<std::uint16_t, 256>, 4> t{};
+  for (unsigned i = 0; i < 256; ++i) t[0][i] = crc_accumulate(static_cast<std::uint8_t>(i), 0);
+  for (std::size_t k = 1; k < 4; ++k)
+    for (unsigned i = 0; i < 256; ++i)
+      t[k][i] = static_cast<std::uint16_t>((t[k - 1][i] >> 8) ^ t[0][t[k - 1][i] & 0xFFu]);
   return t;
 }
-/// crc_accumulate(b, crc) == (crc >> 8) ^ table[(crc ^ b) & 0xFF] (the CRC is linear in its
-/// state): one lookup per byte instead of the shift/XOR chain.
-inline constexpr std::array<std::uint16_t, 256> crc_table = make_crc_table();
+inline constexpr std::array<std::array<std::uint16_t, 256>, 4> crc_tables = make_crc_tables();
 }  // namespace detail
 
-/// A run of bytes into the checksum (table driven; equal to crc_accumulate byte by byte,
-/// tests/mavlink/test_mavlink_codec.cpp checks it).
+/// A run of bytes into the checksum (table driven, four bytes a step; equal to crc_accumulate
+/// byte by byte, tests/mavlink/test_mavlink_codec.cpp checks every length 0..300).
 constexpr std::uint16_t crc_accumulate(const std::uint8_t* data, std::size_t n, std::uint16_t crc) noexcept {
-  for (std::size_t i = 0; i < n; ++i)
-    crc = static_cast<std::uint16_t>((crc >> 8) ^ detail::crc_table[(crc ^ data[i]) & 0xFFu]);
+  const auto& t = detail::crc_tables;
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    const unsigned x0 = (crc ^ data[i]) & 0xFFu;
+    const unsigned x1 = ((crc >> 8) ^ data[i + 1]) & 0xFFu;
+    crc = static_cast<std::uint16_t>(t[3][x0] ^ t[2][x1] ^ t[1][data[i + 2]] ^ t[0][data[i + 3]]);
+  }
+  for (; i < n; ++i) crc = static_cast<std::uint16_t>((crc >> 8) ^ t[0][(crc ^ data[i]) & 0xFFu]);
   return crc;
 }
 

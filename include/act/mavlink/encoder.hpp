@@ -3,8 +3,8 @@
 // encode(msg, header, out, capacity) writes one unsigned v2 frame: the payload serialised in
 // wire order with every extension field, then truncated of its trailing zero bytes (at least
 // one byte is kept, as the spec requires), the checksum over header-after-STX + payload +
-// CRC_EXTRA. It returns the frame length, or 0 (and writes nothing) when capacity is too
-// small; max_frame_length (280) bytes always suffice. The Encoder class owns the sender's
+// CRC_EXTRA. It returns the frame length, or 0 when capacity is too
+// small (out may have been written to); max_frame_length (280) bytes always suffice. The Encoder class owns the sender's
 // sysid/compid and the sequence number, which advances by one per frame written (wrapping
 // at 256). No allocation, no exceptions. Signing is not implemented (frames go out unsigned).
 #pragma once
@@ -21,13 +21,20 @@
 namespace act::mavlink {
 
 /// Writes msg as one v2 frame with the given header into out[0, capacity). Returns the frame
-/// length, 0 when capacity is too small (out untouched).
+/// length, 0 when capacity is too small.
 template <class M>
 std::size_t encode(const M& msg, FrameHeader header, std::uint8_t* out, std::size_t capacity) noexcept {
-  std::uint8_t payload[M::max_length];
-  const std::size_t len = encode_payload(msg, payload);
+  if (out == nullptr) return 0;
+  std::size_t len;
+  if (capacity >= header_length + M::max_length + checksum_length) {  // serialise in place
+    len = encode_payload(msg, out + header_length);
+  } else {
+    std::uint8_t payload[M::max_length];
+    len = encode_payload(msg, payload);
+    if (capacity < header_length + len + checksum_length) return 0;
+    std::memcpy(out + header_length, payload, len);
+  }
   const std::size_t total = header_length + len + checksum_length;
-  if (out == nullptr || capacity < total) return 0;
   out[0] = stx_v2;
   out[1] = static_cast<std::uint8_t>(len);
   out[2] = 0;  // incompat_flags: unsigned
@@ -38,7 +45,6 @@ std::size_t encode(const M& msg, FrameHeader header, std::uint8_t* out, std::siz
   out[7] = static_cast<std::uint8_t>(M::msg_id & 0xFFu);
   out[8] = static_cast<std::uint8_t>((M::msg_id >> 8) & 0xFFu);
   out[9] = static_cast<std::uint8_t>((M::msg_id >> 16) & 0xFFu);
-  std::memcpy(out + header_length, payload, len);
   std::uint16_t crc = crc_accumulate(out + 1, header_length - 1 + len, crc_init);
   crc = crc_accumulate(M::crc_extra, crc);
   out[header_length + len] = static_cast<std::uint8_t>(crc & 0xFFu);

@@ -21,6 +21,7 @@
 #include <string_view>
 #include <tuple>
 #include <type_traits>
+#include <utility>
 
 #include "act/mavlink/crc.hpp"
 
@@ -224,17 +225,36 @@ constexpr bool check_message() noexcept {
          M::max_length <= 255 && M::min_length >= 1;
 }
 
+namespace detail {
+/// Byte offset of each field of M in its payload (wire order), computed at compile time.
+template <class M>
+constexpr auto field_offsets() noexcept {
+  constexpr std::size_t count = std::tuple_size_v<decltype(M::fields())>;
+  std::array<std::size_t, count> offsets{};
+  std::size_t off = 0, i = 0;
+  std::apply([&](auto... f) { ((offsets[i++] = off, off += FieldTraits<decltype(f)>::size), ...); }, M::fields());
+  return offsets;
+}
+template <class M, std::size_t... I>
+inline void store_fields(const M& msg, std::uint8_t* out, std::index_sequence<I...>) noexcept {
+  constexpr auto fs = M::fields();
+  constexpr auto offsets = field_offsets<M>();
+  (store_value(out + offsets[I], msg.*(std::get<I>(fs).member)), ...);
+}
+template <class M, std::size_t... I>
+inline void load_fields(const std::uint8_t* in, M& msg, std::index_sequence<I...>) noexcept {
+  constexpr auto fs = M::fields();
+  constexpr auto offsets = field_offsets<M>();
+  (load_value(in + offsets[I], msg.*(std::get<I>(fs).member)), ...);
+}
+}  // namespace detail
+
 /// Serialises every field of msg into out[0, M::max_length) and returns the MAVLink 2
 /// truncated length: the index after the last non-zero byte, at least 1 (the spec keeps the
 /// first payload byte even when all are zero).
 template <class M>
 inline std::size_t encode_payload(const M& msg, std::uint8_t* out) noexcept {
-  std::size_t off = 0;
-  std::apply(
-      [&](auto... f) {
-        ((detail::store_value(out + off, msg.*(f.member)), off += detail::FieldTraits<decltype(f)>::size), ...);
-      },
-      M::fields());
+  detail::store_fields(msg, out, std::make_index_sequence<std::tuple_size_v<decltype(M::fields())>>{});
   std::size_t len = M::max_length;
   while (len > 1 && out[len - 1] == 0) --len;
   return len;
@@ -244,12 +264,7 @@ inline std::size_t encode_payload(const M& msg, std::uint8_t* out) noexcept {
 /// payload first, see decode.hpp).
 template <class M>
 inline void decode_payload(const std::uint8_t* in, M& msg) noexcept {
-  std::size_t off = 0;
-  std::apply(
-      [&](auto... f) {
-        ((detail::load_value(in + off, msg.*(f.member)), off += detail::FieldTraits<decltype(f)>::size), ...);
-      },
-      M::fields());
+  detail::load_fields(in, msg, std::make_index_sequence<std::tuple_size_v<decltype(M::fields())>>{});
 }
 
 }  // namespace act::mavlink

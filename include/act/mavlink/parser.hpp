@@ -99,6 +99,14 @@ class Parser {
     std::size_t frames = 0;
     std::size_t i = 0;
     while (i < n) {
+      if (n_ == 0) {  // between frames: skip to the next STX without buffering
+        std::size_t k = i;
+        while (k < n && !is_stx(data[k])) ++k;
+        stats_.bytes += k - i;
+        stats_.discarded_bytes += k - i;
+        i = k;
+        if (i == n) break;
+      }
       if (n_ + 1 < need_) {  // inside a frame whose length is known: copy up to its last byte
         std::size_t k = need_ - n_ - 1;
         if (k > n - i) k = n - i;
