@@ -12,3 +12,13 @@ target_link_libraries(act_consumer_core_only PRIVATE act::core)
 find_package(act 0.1 CONFIG REQUIRED)
 add_executable(act_consumer main.cpp)
 target_link_libraries(act_consumer PRIVATE act::act)
+
+# The MAVLink codec alone: act::mavlink must bring nothing but the C++17 standard library.
+find_package(act 0.1 CONFIG REQUIRED COMPONENTS mavlink)
+get_target_property(_act_mavlink_deps act::mavlink INTERFACE_LINK_LIBRARIES)
+if(_act_mavlink_deps)
+  message(FATAL_ERROR "act::mavlink links ${_act_mavlink_deps}; it must need the standard library only")
+endif()
+add_executable(act_consumer_mavlink_only mavlink_only.cpp)
+target_link_libraries(act_consumer_mavlink_only PRIVATE act::mavlink)
+add_custom_command(TARGET act_consumer_mavlink_only POST_BUILD COMMAND act_consumer_mavlink_only)
