@@ -356,7 +356,7 @@ int main(int argc, char** argv) {
     ob::OffboardSession session(sp);  // validates (throws act::InvalidParameter naming the field)
     const act::sim::ClipReplay clip(act::mocap::resample(act::mocap::load_clip(resolve_clip(o.clip)), 25.0));
     const double film_s = o.duration > 0 ? o.duration : clip.duration();
-    OnboardLog log(o.log_dir, film_s);  // checks the directory is writable before anything flies
+    OnboardLog log(o.log_dir, film_s, now_s());  // checks the directory is writable before anything flies
 
     ob::MavlinkConnectionParams cp;
     cp.url = o.mavlink;

@@ -13,6 +13,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -36,7 +38,7 @@ struct FrameRow {
 
 class OnboardLog {
  public:
-  OnboardLog(const std::string& dir, double film_s) : dir_(dir) {
+  OnboardLog(const std::string& dir, double film_s, double t_begin) : dir_(dir), t_begin_(t_begin) {
     if (!dir_.empty()) {
       std::filesystem::create_directories(dir_);
       const std::filesystem::path probe = std::filesystem::path(dir_) / ".act_onboard_write_test";
@@ -124,6 +126,18 @@ class OnboardLog {
     j["link"] = {{"frames_in", link.frames_in}, {"frames_out", link.frames_out}, {"queue_drops", link.queue_drops},
                  {"bad_crc", link.parser.bad_crc}, {"unknown_id", link.parser.unknown_id}};
     j["wall_time_s"] = t_end;
+    rusage ru{};
+    getrusage(RUSAGE_SELF, &ru);  // the whole process: both loops and the link's receive thread
+    const double cpu = ru.ru_utime.tv_sec + ru.ru_utime.tv_usec * 1e-6 + ru.ru_stime.tv_sec + ru.ru_stime.tv_usec * 1e-6;
+    j["cpu_time_s"] = cpu;
+    j["run_time_s"] = t_end - t_begin_;
+    j["cpu_fraction_of_one_core"] = cpu / std::max(1e-9, t_end - t_begin_);
+    // Jitter of the stream (interval between consecutive setpoints, s): p50 / p99 / max.
+    if (!sorted.empty()) {
+      j["setpoint_interval_p50_s"] = sorted[sorted.size() / 2];
+      j["setpoint_interval_p99_s"] = sorted[std::min(sorted.size() - 1, sorted.size() * 99 / 100)];
+      j["setpoint_interval_max_s"] = sorted.back();
+    }
     std::ofstream(fs::path(dir_) / "summary.json") << j.dump(2) << "\n";
 
     std::ofstream f(fs::path(dir_) / "frames.csv");
@@ -153,6 +167,7 @@ class OnboardLog {
   act::sim::ClipPlacement placement_;
   bool placed_ = false;
   double filming_started_ = -1;
+  double t_begin_ = 0;
 };
 
 /// The one-line live status: state, mode, armed, link, subject, distance, plan status.

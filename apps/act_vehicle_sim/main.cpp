@@ -289,6 +289,7 @@ int run(const Options& o) {
     << ",\"wall_time_s\":" << json_num(wall()) << ",\"setpoints_received\":" << c.setpoints_received
     << ",\"setpoints_tracked\":" << c.setpoints_tracked << ",\"setpoints_ignored\":" << c.setpoints_ignored
     << ",\"setpoints_rejected\":" << c.setpoints_rejected << ",\"pilot_takeover_s\":" << json_num(ap.pilot_takeover_time())
+    << ",\"pilot_takeover_reported_s\":" << json_num(ap.pilot_takeover_reported_time())
     << ",\"setpoints_after_takeover\":" << c.setpoints_after_takeover
     << ",\"last_setpoint_after_takeover_s\":" << json_num(ap.last_setpoint_after_takeover_time())
     << ",\"offboard_requests_after_takeover\":" << c.offboard_requests_after_takeover

@@ -8,8 +8,8 @@
 //   sigkill               act_onboard killed (SIGKILL) mid-flight: the vehicle's own offboard-loss
 //                         action (hold) within 0.5 s of the last setpoint + COM_OF_LOSS_T
 //   subject_dropout       nobody seen: hold (still), then land
-//   pilot_takeover        the pilot switches to POSCTL: no setpoint 100 ms after the HEARTBEAT
-//                         that reported it, and none ever after
+//   pilot_takeover[_ardupilot]  the pilot switches mode: no setpoint 100 ms after the HEARTBEAT
+//                         that reported it (PX4: 1 Hz; ArduPilot: at once), none ever after
 //   link_cut              the link drops both ways: act stops (link_lost), and after the link
 //                         returns it never commands again
 //   geofence              a 3 m fence: the vehicle never leaves it (plus the tracking margin)
@@ -416,22 +416,31 @@ void subject_dropout() {
   ACT_CHECK(t.size() && t.str(t.size() - 1, "landed") == "1");
 }
 
-void pilot_takeover() {
+// The pilot flicks the mode switch at 7 s. act learns it from the HEARTBEAT: PX4 sends it at a
+// constant 1 Hz (the change shows up to 1 s late), ArduPilot at once on a mode change. Either
+// way no setpoint may leave act 100 ms after that HEARTBEAT, and act never asks for the mode back.
+void pilot_takeover(bool ardupilot) {
   Setup s;
   s.vehicle_duration = 14;
   s.vehicle_args = {"--start-airborne", "2.4", "--event", "7:pilot_posctl"};
   s.onboard_args = {"--handover", "request"};
-  const Run r = fly("pilot_takeover", s);
+  if (ardupilot) {
+    s.vehicle_args.insert(s.vehicle_args.end(), {"--autopilot", "ardupilot"});
+    s.onboard_args.insert(s.onboard_args.end(), {"--autopilot", "ardupilot"});
+  }
+  const Run r = fly(ardupilot ? "pilot_takeover_ardupilot" : "pilot_takeover", s);
   const json& v = r.vehicle;
-  ACT_CHECK(!v.is_null() && !v.at("pilot_takeover_s").is_null());
-  if (v.is_null() || v.at("pilot_takeover_s").is_null()) return;
-  const double takeover = v.at("pilot_takeover_s");
+  ACT_CHECK(!v.is_null() && !v.at("pilot_takeover_s").is_null() && !v.at("pilot_takeover_reported_s").is_null());
+  if (v.is_null() || v.at("pilot_takeover_s").is_null() || v.at("pilot_takeover_reported_s").is_null()) return;
+  const double takeover = v.at("pilot_takeover_s"), reported = v.at("pilot_takeover_reported_s");
   const long after = v.at("setpoints_after_takeover");
   const double last = v.at("last_setpoint_after_takeover_s").is_null() ? takeover : double(v.at("last_setpoint_after_takeover_s"));
-  std::printf("pilot_takeover: at %.3f s; %ld setpoints after it, the last %.3f s after; act: %s\n", takeover, after,
-              last - takeover, r.summary.value("final_state", std::string("?")).c_str());
-  // The mode change reaches act with the vehicle's HEARTBEAT (sent at once on a mode change).
-  ACT_CHECK(last - takeover <= 0.1);
+  std::printf("pilot_takeover (%s): at %.3f s, reported by HEARTBEAT at %.3f s; %ld setpoints after the switch, the last "
+              "%.3f s after the HEARTBEAT; act: %s\n",
+              ardupilot ? "ardupilot" : "px4", takeover, reported, after, last - reported,
+              r.summary.value("final_state", std::string("?")).c_str());
+  ACT_CHECK(reported - takeover <= (ardupilot ? 0.01 : 1.0 + 0.05));
+  ACT_CHECK(last - reported <= 0.1);
   ACT_CHECK(v.at("offboard_requests_after_takeover") == 0);
   ACT_CHECK(r.summary.value("final_state", std::string()) == "pilot_override");
 }
@@ -555,14 +564,15 @@ int main(int argc, char** argv) {
   const std::string sc = argv[1];
   // One UDP port per scenario, so CTest may run them side by side.
   const std::map<std::string, int> ports = {{"flight", 14710}, {"sigkill", 14720}, {"subject_dropout", 14730},
-                                            {"pilot_takeover", 14740}, {"link_cut", 14750}, {"geofence", 14760},
+                                            {"pilot_takeover", 14740}, {"pilot_takeover_ardupilot", 14745}, {"link_cut", 14750}, {"geofence", 14760},
                                             {"low_battery", 14770}, {"sigint", 14780}, {"node_autopilot", 14790}};
   g_port = ports.count(sc) ? ports.at(sc) + (argc > 2 ? static_cast<int>(std::hash<std::string>{}(argv[2]) % 9) : 0) : 14799;
   act::test::data_dir("ACT_MOCAP_DIR");
   if (sc == "flight") flight(argc > 2 ? argv[2] : "135_06");
   else if (sc == "sigkill") sigkill();
   else if (sc == "subject_dropout") subject_dropout();
-  else if (sc == "pilot_takeover") pilot_takeover();
+  else if (sc == "pilot_takeover") pilot_takeover(false);
+  else if (sc == "pilot_takeover_ardupilot") pilot_takeover(true);
   else if (sc == "link_cut") link_cut();
   else if (sc == "geofence") geofence();
   else if (sc == "low_battery") low_battery();

@@ -183,6 +183,7 @@ class AutopilotEmulator {
   void pilot_takeover() noexcept {
     ++counters_.pilot_takeovers;
     takeover_t_ = time();
+    takeover_reported_t_ = nan();
     counters_.setpoints_after_takeover = 0;
     last_sp_after_takeover_t_ = nan();
     set_mode(is_px4() ? FlightMode::px4_posctl : FlightMode::copter_loiter);
@@ -256,6 +257,8 @@ class AutopilotEmulator {
   double pilot_takeover_time() const noexcept { return takeover_t_; }
   /// When the last valid set-point after that takeover arrived (NaN none).
   double last_setpoint_after_takeover_time() const noexcept { return last_sp_after_takeover_t_; }
+  /// When the first HEARTBEAT reporting the pilot's mode left (NaN before a takeover).
+  double pilot_takeover_reported_time() const noexcept { return takeover_reported_t_; }
   /// The gimbal manager's primary controller (sysid, compid).
   std::uint8_t gimbal_primary_sysid() const noexcept { return gm_primary_sys_; }
   std::uint8_t gimbal_primary_compid() const noexcept { return gm_primary_comp_; }
@@ -289,6 +292,7 @@ class AutopilotEmulator {
     guided_takeoff_ = false;
     takeover_t_ = nan();
     last_sp_after_takeover_t_ = nan();
+    takeover_reported_t_ = nan();
     gm_primary_sys_ = gm_primary_comp_ = 0;
     gm_secondary_sys_ = gm_secondary_comp_ = 0;
     gm_flags_ = mavlink::gimbal_manager_flags::yaw_in_vehicle_frame;
@@ -337,6 +341,9 @@ class AutopilotEmulator {
     char buf[48];
     std::snprintf(buf, sizeof buf, "Mode: %.*s", int(display_name(m).size()), display_name(m).data());
     text(mavlink::MavSeverity::info, buf);
+    // ArduPilot announces a mode change with a HEARTBEAT at once (ArduPilot PR #11659); PX4's
+    // HEARTBEAT is a constant 1 Hz stream, so a GCS or companion sees the change up to 1 s late.
+    if (!is_px4()) emit(Stream::heartbeat);
   }
 
   void enter_guidance() noexcept {
@@ -633,7 +640,7 @@ class AutopilotEmulator {
   double takeoff_carrot_z_ = 0, takeoff_target_z_ = 0, takeoff_yaw_ = 0, rtl_z_ = 0;
   RtlPhase rtl_phase_ = RtlPhase::climb;
 
-  double takeover_t_ = nan(), last_sp_after_takeover_t_ = nan();
+  double takeover_t_ = nan(), last_sp_after_takeover_t_ = nan(), takeover_reported_t_ = nan();
   std::uint8_t gm_primary_sys_ = 0, gm_primary_comp_ = 0, gm_secondary_sys_ = 0, gm_secondary_comp_ = 0;
   std::uint32_t gm_flags_ = 0;
 };

@@ -413,6 +413,7 @@ inline void AutopilotEmulator::emit(Stream s) noexcept {
       h.custom_mode = custom_mode(mode_);
       h.system_status = m::raw(armed_ ? m::MavState::active : m::MavState::standby);
       outbox_.push(h);
+      if (!std::isnan(takeover_t_) && std::isnan(takeover_reported_t_)) takeover_reported_t_ = time();
       break;
     }
     case Stream::sys_status: {
