@@ -358,6 +358,9 @@ int main(int argc, char** argv) {
     const double film_s = o.duration > 0 ? o.duration : clip.duration();
     OnboardLog log(o.log_dir, film_s, now_s());  // checks the directory is writable before anything flies
 
+    // Real time first, so the link's receive thread (created next) inherits it: the control loop
+    // then never waits on a lock held by a preempted normal-priority thread.
+    const bool realtime = !o.no_realtime && make_realtime(20);
     ob::MavlinkConnectionParams cp;
     cp.url = o.mavlink;
     cp.sysid = sp.system_id;
@@ -369,8 +372,11 @@ int main(int argc, char** argv) {
     Mailbox mailbox;
     CameraLoop camera(o, clip, mailbox, film_s);
     std::atomic<bool> stop{false};
-    std::thread camera_thread([&] { camera.run(stop); });
-    const bool realtime = !o.no_realtime && make_realtime(20);
+    std::thread camera_thread([&] {
+      sched_param normal{};
+      pthread_setschedparam(pthread_self(), SCHED_OTHER, &normal);  // the camera loop is not real time
+      camera.run(stop);
+    });
 
     const bool tty = o.status == "auto" && isatty(STDOUT_FILENO) != 0;
     const bool status_lines = o.status == "line" || (o.status == "auto" && !tty);

@@ -24,7 +24,7 @@ function(act_onboard_closed_loop_tests)
     ACT_NODE_AUTOPILOT="${dir}/node/autopilot.js"
     ACT_TEST_WORK_DIR="${PROJECT_BINARY_DIR}/tests/onboard/closed_loop")
   add_dependencies(test_onboard_closed_loop act_onboard act_vehicle_sim act_sim)
-  foreach(sc IN ITEMS "flight;135_06" "flight;35_17" sigkill subject_dropout pilot_takeover pilot_takeover_ardupilot link_cut geofence low_battery sigint node_autopilot)
+  foreach(sc IN ITEMS "flight;135_06" "flight;35_17" sigkill subject_dropout pilot_takeover pilot_takeover_ardupilot link_cut geofence low_battery sigint planner_stall node_autopilot)
     string(REPLACE ";" "_" name "${sc}")
     add_test(NAME onboard_${name} COMMAND test_onboard_closed_loop ${sc})
     set_tests_properties(onboard_${name} PROPERTIES ENVIRONMENT "ACT_MOCAP_DIR=${ACT_MOCAP_DIR}"

@@ -15,6 +15,7 @@
 //   geofence              a 3 m fence: the vehicle never leaves it (plus the tracking margin)
 //   low_battery           the battery drains to 15 %: land
 //   sigint                SIGINT: hold 2 s, then land
+//   planner_stall         the camera loop stops: hold 2 s, then silence; the vehicle's own action
 //   node_autopilot        a scripted PX4-like autopilot written with node-mavlink
 //
 //   test_onboard_closed_loop SCENARIO [CLIP]     (ACT_MOCAP_DIR: the CMU clips)
@@ -524,6 +525,43 @@ void sigint() {
   }
 }
 
+// The camera loop stops for 5 s at 3 s of filming: act holds for 2 s after 0.5 s without a frame,
+// then stops streaming; the vehicle's own offboard-loss action (COM_OF_LOSS_T, 1 s) takes over.
+void planner_stall() {
+  Setup s;
+  s.vehicle_duration = 16;
+  s.vehicle_args = {"--start-airborne", "2.4"};
+  s.onboard_args = {"--handover", "request", "--inject-planner-stall", "3:5"};
+  const Run r = fly("planner_stall", s);
+  const Truth& t = r.truth;
+  const double fs_ms = r.summary.value("filming_started_autopilot_ms", 0.0);
+  const double last = last_setpoint_ms(t);
+  const long loiter = first_row(t, [&](std::size_t i) { return t.str(i, "mode") == "AUTO.LOITER"; });
+  ACT_CHECK(loiter > 0);
+  if (loiter < 0) return;
+  const double stop_at = (last - fs_ms) * 1e-3, loiter_at = (t.num(loiter, "time_boot_ms") - fs_ms) * 1e-3;
+  std::printf("planner_stall: last setpoint at %.2f s of filming (stall at 3 s + 0.5 s + 2 s hold), AUTO.LOITER at %.2f s\n",
+              stop_at, loiter_at);
+  ACT_CHECK(stop_at >= 5.4 && stop_at <= 5.8);
+  ACT_CHECK(loiter_at - stop_at >= 0.95 && loiter_at - stop_at <= 1.5);
+  ACT_CHECK(r.summary.value("final_state", std::string()) == "planner_stalled");
+  // During the hold the vehicle tracked one fixed point (the setpoint it tracks, from its log),
+  // and braked: slower than 0.1 m/s within 1.5 s.
+  double spread = 0, slowest = 1e9;
+  V3 first = V3::Constant(std::nan(""));
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const double ft = (t.num(i, "time_boot_ms") - fs_ms) * 1e-3;
+    if (ft < 3.6 || ft > stop_at - 0.1) continue;
+    const V3 sp(t.num(i, "sp_x"), t.num(i, "sp_y"), t.num(i, "sp_z"));
+    if (!first.allFinite()) first = sp;
+    spread = std::max(spread, (sp - first).norm());
+    if (ft <= 5.0) slowest = std::min(slowest, V3(t.num(i, "vx"), t.num(i, "vy"), t.num(i, "vz")).norm());
+  }
+  std::printf("planner_stall: hold setpoint moved %.4f m; slowest %.3f m/s by 1.5 s into the hold\n", spread, slowest);
+  ACT_CHECK(first.allFinite() && spread < 1e-3);
+  ACT_CHECK(slowest < 0.1);
+}
+
 void node_autopilot() {
   Setup s;
   s.node = true;
@@ -565,7 +603,7 @@ int main(int argc, char** argv) {
   // One UDP port per scenario, so CTest may run them side by side.
   const std::map<std::string, int> ports = {{"flight", 14710}, {"sigkill", 14720}, {"subject_dropout", 14730},
                                             {"pilot_takeover", 14740}, {"pilot_takeover_ardupilot", 14745}, {"link_cut", 14750}, {"geofence", 14760},
-                                            {"low_battery", 14770}, {"sigint", 14780}, {"node_autopilot", 14790}};
+                                            {"low_battery", 14770}, {"sigint", 14780}, {"planner_stall", 14785}, {"node_autopilot", 14790}};
   g_port = ports.count(sc) ? ports.at(sc) + (argc > 2 ? static_cast<int>(std::hash<std::string>{}(argv[2]) % 9) : 0) : 14799;
   act::test::data_dir("ACT_MOCAP_DIR");
   if (sc == "flight") flight(argc > 2 ? argv[2] : "135_06");
@@ -577,6 +615,7 @@ int main(int argc, char** argv) {
   else if (sc == "geofence") geofence();
   else if (sc == "low_battery") low_battery();
   else if (sc == "sigint") sigint();
+  else if (sc == "planner_stall") planner_stall();
   else if (sc == "node_autopilot") node_autopilot();
   else {
     std::fprintf(stderr, "unknown scenario %s\n", sc.c_str());

@@ -503,8 +503,11 @@ class OffboardSession {
       last_setpoint_ = -1;
       return;
     }
+    // Phase-locked to the rate: due every period, taken up to a quarter period early, so a
+    // caller that steps at the rate with some jitter never skips a tick.
     const double period = 1.0 / p_.setpoint_rate_hz;
-    if (last_setpoint_ >= 0 && t - last_setpoint_ < period - 1e-4) return;
+    if (last_setpoint_ >= 0 && t < next_setpoint_ - 0.25 * period) return;
+    next_setpoint_ = last_setpoint_ >= 0 && next_setpoint_ + period > t - 0.5 * period ? next_setpoint_ + period : t + period;
     mavlink::SetPositionTargetLocalNed sp;
     const std::uint32_t ms = time_boot_ms(t);
     if (state_ == SessionState::waiting_for_handover || state_ == SessionState::requesting_offboard) {
@@ -745,7 +748,7 @@ class OffboardSession {
   double home_altitude_amsl_ = 0;
 
   double last_planner_ = -1, last_subject_ = -1;
-  double stream_since_ = -1, last_setpoint_ = -1;
+  double stream_since_ = -1, last_setpoint_ = -1, next_setpoint_ = 0;
   bool may_request_ = true, arm_tried_ = false, exit_requested_ = false;
   double exit_time_ = 0, stall_since_ = 0, takeoff_deadline_ = 0;
   double mode_deadline_ = std::numeric_limits<double>::infinity();
