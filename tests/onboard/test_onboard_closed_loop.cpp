@@ -582,7 +582,9 @@ void node_autopilot() {
               t.size(), median, worst, int(log.at("parsed")), int(log.at("unknown")), int(log.at("offboard_refusals")),
               r.summary.value("final_state", std::string("?")).c_str());
   ACT_CHECK(t.size() > 45 * 7);
-  ACT_CHECK(median >= 45 && worst <= 0.1);
+  // Timing is asserted against act_vehicle_sim (flight_*); here the receive times are node's
+  // event loop (a garbage collector and 5 ms timers), so only the rate and coarse gaps.
+  ACT_CHECK(median >= 45 && worst <= 0.25);
   ACT_CHECK(log.at("unknown") == 0);
   ACT_CHECK(log.at("offboard_refusals") == 0);  // the 1 s of streaming came first
   ACT_CHECK(log.at("intervals").at("32") == 20000);
