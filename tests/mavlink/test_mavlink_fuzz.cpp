@@ -8,7 +8,9 @@
 //    candidate of a known id by chance (1 in 65536), and an accepted false frame covers up to
 //    280 bytes, so a round with a false accept (a delivered frame that is not an intact one, or
 //    a v1 frame beyond those written) may lose up to 23 intact frames per false accept; a
-//    round without one must lose none. False accepts must not exceed four times that rate;
+//    round without one must lose none. False accepts (also: a frame whose last checksum byte
+//    was deleted passes when the next byte equals it, 1 in 256) are bounded at four times the
+//    1/65536 rate over the candidates rejected, plus four;
 //  - the counters add up: bytes == frame_bytes + v1_bytes + discarded_bytes + buffered, frames
 //    equals what was delivered, v1 and signed counts equal what was written.
 #include <array>
