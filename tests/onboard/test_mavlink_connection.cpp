@@ -124,6 +124,8 @@ int main() {
       mav::CommandAck back;
       ACT_CHECK(mav::decode(a.frame, back) && back.command == 400 && a.frame.compid == 1);
     }
+    settle(vehicle);  // the receive thread updates the counters just after queueing a batch
+    settle(onboard);
     const ConnectionStats vs = vehicle.stats(), os = onboard.stats();
     ACT_CHECK(os.frames_out == 50 && vs.frames_in == 50 && vs.frames_out == 20 && os.frames_in == 20);
     ACT_CHECK(vs.parser.frames == 50 && vs.parser.bad_crc == 0 && vs.queue_drops == 0);
@@ -259,6 +261,7 @@ int main() {
       ACT_CHECK(::write(master, buf.data(), n) == static_cast<ssize_t>(n));
       const auto hb = collect(fc, 1);
       ACT_CHECK(hb.size() == 1 && hb[0].frame.msgid == mav::Heartbeat::msg_id);
+      settle(fc);
       ACT_CHECK(fc.stats().parser.abandoned >= 1);
       // and the other way: the connection writes, the autopilot side parses
       ACT_CHECK(fc.send(mav::Heartbeat{}) == SendStatus::sent);
