@@ -33,8 +33,11 @@ void require(bool ok) {
 template <class M>
 bool same_bits(const M& a, const M& b) {
   bool eq = true;
-  std::apply([&](auto... f) { ((eq = eq && std::memcmp(&(a.*(f.member)), &(b.*(f.member)), sizeof(a.*(f.member))) == 0), ...); },
-             M::fields());
+  std::apply(
+      [&](auto... f) {
+        ((eq = eq && std::memcmp(&(a.*(f.member)), &(b.*(f.member)), sizeof(a.*(f.member))) == 0), ...);
+      },
+      M::fields());
   return eq;
 }
 

@@ -363,7 +363,8 @@ int main() {
     ACT_CHECK(to_string(MavVtolState::mc) == "mc" && to_string(static_cast<MavResult>(200)) == "unknown");
     ACT_CHECK(mav_component::autopilot1 == 1 && mav_component::onboard_computer == 191 && mav_component::gimbal == 154);
     ACT_CHECK(mav_mode_flag::safety_armed == 128 && mav_mode_flag::custom_mode_enabled == 1);
-    ACT_CHECK(position_target_typemask::yaw_rate_ignore == 2048 && position_target_typemask::acceleration_ignore == 448);
+    ACT_CHECK(position_target_typemask::yaw_rate_ignore == 2048 &&
+              position_target_typemask::acceleration_ignore == 448);
     ACT_CHECK(gimbal_manager_flags::yaw_lock == 16 && gimbal_device_flags::yaw_in_earth_frame == 64);
 
     const std::uint32_t offboard = px4::custom_mode(px4::MainMode::offboard);
@@ -375,7 +376,8 @@ int main() {
     ACT_CHECK(to_string(px4::MainMode::posctl) == "posctl" && to_string(px4::AutoSubMode::rtl) == "rtl");
     ACT_CHECK(px4::custom_mode(px4::MainMode::stabilized) == (7u << 16));
     ACT_CHECK(ardupilot::custom_mode(ardupilot::CopterMode::guided) == 4);
-    ACT_CHECK(ardupilot::custom_mode(ardupilot::CopterMode::brake) == 17 && ardupilot::custom_mode(ardupilot::CopterMode::land) == 9);
+    ACT_CHECK(ardupilot::custom_mode(ardupilot::CopterMode::brake) == 17 &&
+              ardupilot::custom_mode(ardupilot::CopterMode::land) == 9);
     ACT_CHECK(ardupilot::copter_mode(6) == ardupilot::CopterMode::rtl);
     ACT_CHECK(to_string(ardupilot::copter_mode(5)) == "loiter" && to_string(ardupilot::copter_mode(1)) == "unknown");
   }

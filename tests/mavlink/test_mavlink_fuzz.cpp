@@ -120,7 +120,8 @@ int main() {
   // false accepts happen at the rate a 16-bit checksum allows (1 in 65536 candidates judged by
   // their checksum), not more: at most four times that, plus four
   const double judged = static_cast<double>(sum.bad_crc + sum.v1_rejected);
-  std::printf("false accepts %llu (expected about %.1f)\n", static_cast<unsigned long long>(total_false), judged / 65536.0);
+  std::printf("false accepts %llu (expected about %.1f)\n", static_cast<unsigned long long>(total_false),
+              judged / 65536.0);
   ACT_CHECK(static_cast<double>(total_false) <= 4.0 * judged / 65536.0 + 4.0);
   // the loop exercised every rejection path
   ACT_CHECK(sum.bad_crc > 0 && sum.unknown_id > 0 && sum.bad_incompat > 0 && sum.v1_frames > 0 &&

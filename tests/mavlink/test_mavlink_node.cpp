@@ -48,7 +48,8 @@ std::string hex(const std::vector<std::uint8_t>& b) {
 }
 std::vector<std::uint8_t> unhex(const std::string& s) {
   std::vector<std::uint8_t> b;
-  for (std::size_t i = 0; i + 1 < s.size(); i += 2) b.push_back(static_cast<std::uint8_t>(std::stoul(s.substr(i, 2), nullptr, 16)));
+  for (std::size_t i = 0; i + 1 < s.size(); i += 2)
+    b.push_back(static_cast<std::uint8_t>(std::stoul(s.substr(i, 2), nullptr, 16)));
   return b;
 }
 
@@ -139,7 +140,8 @@ int main() {
       // node-mavlink: len 0; act: len 1 with the one zero byte; all else equal but the checksum
       const bool as_documented = nf.size() == 12 && c.frame.size() == 13 && nf[1] == 0 && c.frame[1] == 1 &&
                                  std::equal(nf.begin() + 2, nf.begin() + 10, c.frame.begin() + 2) && c.frame[10] == 0;
-      if (!as_documented) std::fprintf(stderr, "%s zero case: node %s act %s\n", c.name.c_str(), hex(nf).c_str(), hex(c.frame).c_str());
+      if (!as_documented)
+        std::fprintf(stderr, "%s zero case: node %s act %s\n", c.name.c_str(), hex(nf).c_str(), hex(c.frame).c_str());
       ACT_CHECK(as_documented);
       ++zero_len_difference;
     } else {
@@ -171,7 +173,8 @@ int main() {
   // ---- (c) node parses act's frames, one stream of all of them
   {
     std::ofstream out(work + "/act_stream.bin", std::ios::binary);
-    for (const Case& c : cases) out.write(reinterpret_cast<const char*>(c.frame.data()), static_cast<std::streamsize>(c.frame.size()));
+    for (const Case& c : cases)
+      out.write(reinterpret_cast<const char*>(c.frame.data()), static_cast<std::streamsize>(c.frame.size()));
   }
   const std::string dec_cmd = node + " \"" + dir + "/check.js\" decode \"" + work + "/act_stream.bin\" \"" + work +
                               "/node_decoded.txt\"";
@@ -201,7 +204,8 @@ int main() {
         const bool parsed = test::parse_fields(is, got);
         ACT_CHECK(parsed);
         const bool same = parsed && test::same(want, got);
-        if (!same) std::fprintf(stderr, "(c) %s: node decoded %s\n  want %s\n", c.name.c_str(), line.c_str(), c.fields.c_str());
+        if (!same)
+          std::fprintf(stderr, "(c) %s: node decoded %s\n  want %s\n", c.name.c_str(), line.c_str(), c.fields.c_str());
         ACT_CHECK(same);
         decoded_c += same ? 1 : 0;
         truncated_c += static_cast<std::size_t>(len) < M::max_length ? 1 : 0;

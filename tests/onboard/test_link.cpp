@@ -60,7 +60,8 @@ int main() {
     ACT_CHECK_THROWS(parse_link_url("udpout:127.0.0.1:0"), act::InvalidParameter, "udpout needs a port");
     ACT_CHECK_THROWS(parse_link_url("serial:ttyUSB0:57600"), act::InvalidParameter, "absolute path");
     ACT_CHECK_THROWS(parse_link_url("serial:/dev/ttyUSB0"), act::InvalidParameter, "missing ':BAUD'");
-    ACT_CHECK_THROWS(parse_link_url("serial:/dev/ttyUSB0:123456"), act::InvalidParameter, "'123456' is not a standard rate");
+    ACT_CHECK_THROWS(parse_link_url("serial:/dev/ttyUSB0:123456"), act::InvalidParameter,
+                     "'123456' is not a standard rate");
     ACT_CHECK_THROWS(parse_link_url("serial:/dev/ttyUSB0:fast"), act::InvalidParameter, "not a standard rate");
     ACT_CHECK_THROWS(parse_link_url("udpin:0.0.0.0:70000"), act::InvalidParameter, "url: 'udpin:0.0.0.0:70000'");
   }

@@ -4,9 +4,9 @@
 // wire order with every extension field, then truncated of its trailing zero bytes (at least
 // one byte is kept, as the spec requires), the checksum over header-after-STX + payload +
 // CRC_EXTRA. It returns the frame length, or 0 when capacity is too
-// small (out may have been written to); max_frame_length (280) bytes always suffice. The Encoder class owns the sender's
-// sysid/compid and the sequence number, which advances by one per frame written (wrapping
-// at 256). No allocation, no exceptions. Signing is not implemented (frames go out unsigned).
+// small (out may have been written to); max_frame_length (280) bytes always suffice. The Encoder class owns the
+// sender's sysid/compid and the sequence number, which advances by one per frame written (wrapping at 256). No
+// allocation, no exceptions. Signing is not implemented (frames go out unsigned).
 #pragma once
 
 #include <array>

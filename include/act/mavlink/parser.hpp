@@ -37,13 +37,14 @@
 //   scanned again; a real frame cut short by the sender is lost either way.
 //
 // Accounting: stats().bytes == frame_bytes + v1_bytes + discarded_bytes + buffered(), always.
-// push(), next(), parse() are noexcept and allocate nothing.
+// push(), next(), abandon() are noexcept, parse() is when on_frame is; none allocates.
 #pragma once
 
 #include <array>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <utility>
 
 #include "act/mavlink/crc.hpp"
 #include "act/mavlink/frame.hpp"
@@ -95,7 +96,8 @@ class Parser {
   /// Pushes data[0, n) and calls on_frame(const Frame&) for every frame completed, in order.
   /// Returns the number of frames.
   template <class F>
-  std::size_t parse(const std::uint8_t* data, std::size_t n, F&& on_frame) {
+  std::size_t parse(const std::uint8_t* data, std::size_t n,
+                    F&& on_frame) noexcept(noexcept(on_frame(std::declval<const Frame&>()))) {
     std::size_t frames = 0;
     std::size_t i = 0;
     while (i < n) {
@@ -133,7 +135,11 @@ class Parser {
   std::size_t buffered() const noexcept { return n_; }
   /// Forgets the buffered bytes (counted as discarded); keeps the statistics.
   void reset() noexcept { discard(n_); }
-  void reset_stats() noexcept { stats_ = ParserStats{}; stats_.bytes = n_; stats_.discarded_bytes = 0; }
+  /// Zeroes the statistics (bytes restarts at buffered(), so the accounting still holds).
+  void reset_stats() noexcept {
+    stats_ = ParserStats{};
+    stats_.bytes = n_;
+  }
 
  private:
   static bool is_stx(std::uint8_t b) noexcept { return b == stx_v2 || b == stx_v1; }

@@ -11,9 +11,9 @@
 // Hosts are IPv4 addresses or names that resolve to one. Set-up (open) throws:
 // act::InvalidParameter("url", ...) naming what is wrong with a URL, std::system_error (errno
 // text, and the URL) when the OS refuses. send() and receive() never throw and never block
-// longer than asked (one thread may receive while another sends): send() is non-blocking (a udpin link that has heard from nobody yet
-// returns IoStatus::no_peer; a full socket or serial buffer returns would_block), receive()
-// waits at most timeout_ms. A Link is move-only and closes its descriptor when destroyed.
+// longer than asked (one thread may receive while another sends): send() is non-blocking (a udpin link that has heard
+// from nobody yet returns IoStatus::no_peer; a full socket or serial buffer returns would_block), receive() waits at
+// most timeout_ms. A Link is move-only and closes its descriptor when destroyed.
 #pragma once
 
 #include <arpa/inet.h>
@@ -136,7 +136,8 @@ inline LinkUrl parse_link_url(std::string_view url) {
     std::uint64_t baud = 0;
     if (!detail::parse_uint(rest.substr(last + 1), 4000000, baud) ||
         detail::baud_constant(static_cast<std::uint32_t>(baud)) == B0)
-      fail("baud rate '" + std::string(rest.substr(last + 1)) + "' is not a standard rate (" + detail::standard_bauds + ")");
+      fail("baud rate '" + std::string(rest.substr(last + 1)) + "' is not a standard rate (" + detail::standard_bauds +
+           ")");
     out.baud = static_cast<std::uint32_t>(baud);
   } else {
     fail("unknown scheme '" + std::string(scheme) + "' (udpin, udpout or serial)");

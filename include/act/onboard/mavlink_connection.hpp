@@ -60,8 +60,10 @@ struct MavlinkConnectionParams {
     if (sysid == 0) throw InvalidParameter("sysid", "must be 1..255");
     if (compid == 0) throw InvalidParameter("compid", "must be 1..255");
     if (queue_capacity < 1 || queue_capacity > 65536) throw InvalidParameter("queue_capacity", "must be 1..65536");
-    if (!(poll_interval >= 0.001 && poll_interval <= 0.1)) throw InvalidParameter("poll_interval", "must be 0.001..0.1 s");
-    if (!(stall_timeout >= 0.001 && stall_timeout <= 10.0)) throw InvalidParameter("stall_timeout", "must be 0.001..10 s");
+    if (!(poll_interval >= 0.001 && poll_interval <= 0.1))
+      throw InvalidParameter("poll_interval", "must be 0.001..0.1 s");
+    if (!(stall_timeout >= 0.001 && stall_timeout <= 10.0))
+      throw InvalidParameter("stall_timeout", "must be 0.001..10 s");
   }
 };
 
