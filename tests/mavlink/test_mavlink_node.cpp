@@ -8,7 +8,9 @@
 //      byte (len 1); such cases must differ exactly so, and both frames must parse on both sides;
 //  (b) node-mavlink's frames, parsed and decoded by act, give the original fields bit for bit;
 //  (c) act's frames (truncated payloads included), parsed and decoded by node-mavlink, give the
-//      original fields.
+//      original fields;
+//  (d) every constant of enums.hpp (MAV_CMD, MAV_RESULT, ..., MAV_COMPONENT) has the value
+//      node-mavlink's generated enums give under the same name.
 // Without node or the npm package the test FAILS (CI must not skip it) and says what to run.
 #include <array>
 #include <cstdint>
@@ -71,6 +73,91 @@ bool with_message(std::uint32_t id, F&& f) {
     }
   });
   return found;
+}
+
+std::string upper(std::string_view s) {
+  std::string u(s);
+  for (char& c : u) c = static_cast<char>(c >= 'a' && c <= 'z' ? c - 'a' + 'A' : c);
+  return u;
+}
+
+struct Constant {
+  std::string enum_name, key;
+  long long value;
+};
+
+// Every case of an enum class (the values to_string names), as node-mavlink would name it.
+template <class E>
+void add_enum(std::vector<Constant>& out, const char* node_name, long long max) {
+  for (long long v = 0; v <= max; ++v) {
+    const std::string_view name = to_string(static_cast<E>(v));
+    if (name != "unknown") out.push_back({node_name, upper(name), v});
+  }
+}
+
+std::vector<Constant> act_constants() {
+  std::vector<Constant> c;
+  add_enum<MavCmd>(c, "MavCmd", 65535);
+  add_enum<MavResult>(c, "MavResult", 255);
+  add_enum<MavFrame>(c, "MavFrame", 255);
+  add_enum<MavType>(c, "MavType", 255);
+  add_enum<MavAutopilot>(c, "MavAutopilot", 255);
+  add_enum<MavState>(c, "MavState", 255);
+  add_enum<MavLandedState>(c, "MavLandedState", 255);
+  add_enum<MavVtolState>(c, "MavVtolState", 255);
+  add_enum<MavSeverity>(c, "MavSeverity", 255);
+#define ACT_CONST(E, ns, name) c.push_back({E, upper(#name), static_cast<long long>(ns::name)})
+  ACT_CONST("MavModeFlag", mav_mode_flag, custom_mode_enabled);
+  ACT_CONST("MavModeFlag", mav_mode_flag, test_enabled);
+  ACT_CONST("MavModeFlag", mav_mode_flag, auto_enabled);
+  ACT_CONST("MavModeFlag", mav_mode_flag, guided_enabled);
+  ACT_CONST("MavModeFlag", mav_mode_flag, stabilize_enabled);
+  ACT_CONST("MavModeFlag", mav_mode_flag, hil_enabled);
+  ACT_CONST("MavModeFlag", mav_mode_flag, manual_input_enabled);
+  ACT_CONST("MavModeFlag", mav_mode_flag, safety_armed);
+  ACT_CONST("PositionTargetTypemask", position_target_typemask, x_ignore);
+  ACT_CONST("PositionTargetTypemask", position_target_typemask, y_ignore);
+  ACT_CONST("PositionTargetTypemask", position_target_typemask, z_ignore);
+  ACT_CONST("PositionTargetTypemask", position_target_typemask, vx_ignore);
+  ACT_CONST("PositionTargetTypemask", position_target_typemask, vy_ignore);
+  ACT_CONST("PositionTargetTypemask", position_target_typemask, vz_ignore);
+  ACT_CONST("PositionTargetTypemask", position_target_typemask, ax_ignore);
+  ACT_CONST("PositionTargetTypemask", position_target_typemask, ay_ignore);
+  ACT_CONST("PositionTargetTypemask", position_target_typemask, az_ignore);
+  ACT_CONST("PositionTargetTypemask", position_target_typemask, force_set);
+  ACT_CONST("PositionTargetTypemask", position_target_typemask, yaw_ignore);
+  ACT_CONST("PositionTargetTypemask", position_target_typemask, yaw_rate_ignore);
+#define ACT_GIMBAL_FLAGS(E, ns)                                                                              \
+  ACT_CONST(E, ns, retract);                                                                                 \
+  ACT_CONST(E, ns, neutral);                                                                                 \
+  ACT_CONST(E, ns, roll_lock);                                                                               \
+  ACT_CONST(E, ns, pitch_lock);                                                                              \
+  ACT_CONST(E, ns, yaw_lock);                                                                                \
+  ACT_CONST(E, ns, yaw_in_vehicle_frame);                                                                    \
+  ACT_CONST(E, ns, yaw_in_earth_frame);                                                                      \
+  ACT_CONST(E, ns, accepts_yaw_in_earth_frame);                                                              \
+  ACT_CONST(E, ns, rc_exclusive);                                                                            \
+  ACT_CONST(E, ns, rc_mixed)
+  ACT_GIMBAL_FLAGS("GimbalManagerFlags", gimbal_manager_flags);
+  ACT_GIMBAL_FLAGS("GimbalDeviceFlags", gimbal_device_flags);
+#undef ACT_GIMBAL_FLAGS
+  ACT_CONST("GimbalDeviceErrorFlags", gimbal_device_error_flags, at_roll_limit);
+  ACT_CONST("GimbalDeviceErrorFlags", gimbal_device_error_flags, at_pitch_limit);
+  ACT_CONST("GimbalDeviceErrorFlags", gimbal_device_error_flags, at_yaw_limit);
+  ACT_CONST("GimbalDeviceErrorFlags", gimbal_device_error_flags, encoder_error);
+  ACT_CONST("GimbalDeviceErrorFlags", gimbal_device_error_flags, power_error);
+  ACT_CONST("GimbalDeviceErrorFlags", gimbal_device_error_flags, motor_error);
+  ACT_CONST("GimbalDeviceErrorFlags", gimbal_device_error_flags, software_error);
+  ACT_CONST("GimbalDeviceErrorFlags", gimbal_device_error_flags, comms_error);
+  ACT_CONST("GimbalDeviceErrorFlags", gimbal_device_error_flags, calibration_running);
+  ACT_CONST("GimbalDeviceErrorFlags", gimbal_device_error_flags, no_manager);
+  ACT_CONST("MavComponent", mav_component, all);
+  ACT_CONST("MavComponent", mav_component, autopilot1);
+  ACT_CONST("MavComponent", mav_component, camera);
+  ACT_CONST("MavComponent", mav_component, gimbal);
+  ACT_CONST("MavComponent", mav_component, onboard_computer);
+#undef ACT_CONST
+  return c;
 }
 
 }  // namespace
@@ -213,6 +300,33 @@ int main() {
     }
   }
   ACT_CHECK(lines == cases.size());
+
+  // ---- (d) the constants
+  const std::string enum_cmd = node + " \"" + dir + "/check.js\" enums \"" + work + "/node_enums.txt\"";
+  ACT_CHECK(std::system(enum_cmd.c_str()) == 0);
+  std::vector<Constant> node_constants;
+  {
+    std::ifstream in(work + "/node_enums.txt");
+    Constant k;
+    while (in >> k.enum_name >> k.key >> k.value) node_constants.push_back(k);
+  }
+  std::size_t constants_equal = 0;
+  const std::vector<Constant> ours = act_constants();
+  for (const Constant& c : ours) {
+    bool found = false, equal = false;
+    for (const Constant& n : node_constants)
+      if (n.enum_name == c.enum_name && n.key == c.key) {
+        found = true;
+        equal = n.value == c.value;
+      }
+    if (!equal)
+      std::fprintf(stderr, "(d) %s.%s = %lld: node-mavlink %s\n", c.enum_name.c_str(), c.key.c_str(), c.value,
+                   found ? "has another value" : "has no such entry");
+    ACT_CHECK(equal);
+    constants_equal += equal ? 1 : 0;
+  }
+  std::printf("(d) %zu of %zu constants equal to node-mavlink's\n", constants_equal, ours.size());
+
   std::printf("%zu cases over %zu messages: (a) %zu frames byte-equal, %zu all-zero cases with the documented len 0/1 "
               "difference; (b) act decoded %zu node frames; (c) node decoded %zu act frames (%zu truncated)\n",
               cases.size(), KnownMessages::size, equal, zero_len_difference, decoded_b, decoded_c, truncated_c);

@@ -6,6 +6,8 @@
 //                                    OUT: the frame node-mavlink serialises, in hex, per line
 //   node check.js decode STREAM OUT  STREAM: raw bytes; OUT: per frame node-mavlink parses,
 //                                    "NAME seq sysid compid len field=value ..."
+//   node check.js enums OUT          OUT: "EnumName KEY value" for every entry of the enums act
+//                                    mirrors (act's constants are checked against them)
 //
 // Values as tests/mavlink/mavlink_test_util.hpp writes them: integers in decimal, floats as the
 // 8 hex digits of their IEEE bits, arrays comma-separated, char arrays as hex bytes.
@@ -104,10 +106,26 @@ function decode(streamFile, outFile) {
   reader.on('end', () => fs.writeFileSync(outFile, out.join('\n') + '\n'));
 }
 
+const ENUMS = ['MavCmd', 'MavResult', 'MavModeFlag', 'MavFrame', 'MavType', 'MavAutopilot', 'MavState',
+  'MavLandedState', 'MavVtolState', 'MavSeverity', 'PositionTargetTypemask', 'GimbalManagerFlags',
+  'GimbalDeviceFlags', 'GimbalDeviceErrorFlags', 'MavComponent'];
+
+function enums(outFile) {
+  const all = { ...minimal, ...common };
+  const out = [];
+  for (const name of ENUMS) {
+    const E = all[name];
+    if (!E) throw new Error(`node-mavlink has no enum ${name}`);
+    for (const [key, value] of Object.entries(E)) if (typeof value === 'number') out.push(`${name} ${key} ${value}`);
+  }
+  fs.writeFileSync(outFile, out.join('\n') + '\n');
+}
+
 const [mode, input, output] = process.argv.slice(2);
 if (mode === 'encode') encode(input, output);
 else if (mode === 'decode') decode(input, output);
+else if (mode === 'enums') enums(input);
 else {
-  process.stderr.write('usage: node check.js encode CASES OUT | decode STREAM OUT\n');
+  process.stderr.write('usage: node check.js encode CASES OUT | decode STREAM OUT | enums OUT\n');
   process.exit(2);
 }
