@@ -9,8 +9,9 @@
 //  (b) node-mavlink's frames, parsed and decoded by act, give the original fields bit for bit;
 //  (c) act's frames (truncated payloads included), parsed and decoded by node-mavlink, give the
 //      original fields;
-//  (d) every constant of enums.hpp (MAV_CMD, MAV_RESULT, ..., MAV_COMPONENT) has the value
-//      node-mavlink's generated enums give under the same name.
+//  (d) every constant of enums.hpp (MAV_CMD, MAV_RESULT, ..., MAV_COMPONENT) and ArduCopter's
+//      mode numbers (modes.hpp) have the values node-mavlink's generated enums give under the
+//      same name (PX4's custom modes are not in the XML: test_mavlink_codec checks them).
 // Without node or the npm package the test FAILS (CI must not skip it) and says what to run.
 #include <array>
 #include <cstdint>
@@ -106,6 +107,9 @@ std::vector<Constant> act_constants() {
   add_enum<MavLandedState>(c, "MavLandedState", 255);
   add_enum<MavVtolState>(c, "MavVtolState", 255);
   add_enum<MavSeverity>(c, "MavSeverity", 255);
+  add_enum<ardupilot::CopterMode>(c, "CopterMode", 255);  // ardupilotmega.xml COPTER_MODE
+  for (Constant& k : c)
+    if (k.enum_name == "CopterMode" && k.key == "AUTOMATIC") k.key = "AUTO";  // "auto" is a C++ keyword
 #define ACT_CONST(E, ns, name) c.push_back({E, upper(#name), static_cast<long long>(ns::name)})
   ACT_CONST("MavModeFlag", mav_mode_flag, custom_mode_enabled);
   ACT_CONST("MavModeFlag", mav_mode_flag, test_enabled);

@@ -15,7 +15,7 @@
 'use strict';
 const fs = require('fs');
 const { Readable } = require('stream');
-const { MavLinkProtocolV2, MavLinkPacketSplitter, MavLinkPacketParser, minimal, common } = require('node-mavlink');
+const { MavLinkProtocolV2, MavLinkPacketSplitter, MavLinkPacketParser, minimal, common, ardupilotmega } = require('node-mavlink');
 
 const REGISTRY = { ...minimal.REGISTRY, ...common.REGISTRY };
 const BY_NAME = {};
@@ -108,10 +108,10 @@ function decode(streamFile, outFile) {
 
 const ENUMS = ['MavCmd', 'MavResult', 'MavModeFlag', 'MavFrame', 'MavType', 'MavAutopilot', 'MavState',
   'MavLandedState', 'MavVtolState', 'MavSeverity', 'PositionTargetTypemask', 'GimbalManagerFlags',
-  'GimbalDeviceFlags', 'GimbalDeviceErrorFlags', 'MavComponent'];
+  'GimbalDeviceFlags', 'GimbalDeviceErrorFlags', 'MavComponent', 'CopterMode'];
 
 function enums(outFile) {
-  const all = { ...minimal, ...common };
+  const all = { ...minimal, ...common, CopterMode: ardupilotmega.CopterMode };  // ArduCopter's custom_mode
   const out = [];
   for (const name of ENUMS) {
     const E = all[name];
