@@ -29,6 +29,11 @@ function(act_onboard_closed_loop_tests)
     add_test(NAME onboard_${name} COMMAND test_onboard_closed_loop ${sc})
     set_tests_properties(onboard_${name} PROPERTIES ENVIRONMENT "ACT_MOCAP_DIR=${ACT_MOCAP_DIR}"
                          LABELS "mocap;onboard;realtime" TIMEOUT 180 SKIP_RETURN_CODE 77)
+    # The flights and the pilot takeovers assert 100 ms timings: they run alone. On a saturated
+    # 2-core VM the host's CPU quota stalls a whole vCPU for ~100 ms (docs/onboard.md, "Measured").
+    if(name MATCHES "^(flight_|pilot_takeover)")
+      set_tests_properties(onboard_${name} PROPERTIES RUN_SERIAL TRUE)
+    endif()
   endforeach()
 endfunction()
 cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR} CALL act_onboard_closed_loop_tests)
