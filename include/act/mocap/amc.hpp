@@ -14,12 +14,14 @@
 #include <act/core/skeleton.hpp>
 #include <act/mocap/asf.hpp>
 #include <act/mocap/joint_mapping.hpp>
+#include <act/mocap/limits.hpp>
 #include <act/mocap/text_reader.hpp>
 
 #include <Eigen/Core>
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <filesystem>
 #include <string>
@@ -60,7 +62,9 @@ struct AmcMotion {
 /// Parses AMC text against its skeleton. Every frame must list each bone that has
 /// dof exactly once with exactly its dof count of numbers; frame numbers must count
 /// up by one. Throws ParseError naming the line and what was expected.
-inline AmcMotion parse_amc(std::string_view text, const std::string& source, const AsfSkeleton& skel) {
+inline AmcMotion parse_amc(std::string_view text, const std::string& source, const AsfSkeleton& skel,
+                           const MocapLimits& limits = {}) {
+  limits.validate();
   const AmcLayout layout(skel);
   AmcMotion m;
   m.source = source;
@@ -73,12 +77,19 @@ inline AmcMotion parse_amc(std::string_view text, const std::string& source, con
   for (int o : layout.offset) bones_with_dof += o >= 0 ? 1 : 0;
 
   // Reserve for the frame count the line count implies (one number line + one line
-  // per bone with dof), so the value table is not regrown and copied while parsing.
+  // per bone with dof), so the value table is not regrown and copied while parsing; the
+  // count comes from the text itself and is capped by the limits (what a frame count past
+  // them needs is never allocated: the parse fails first).
   {
     const std::size_t lines = static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')) + 1;
-    m.values.reserve((lines / (bones_with_dof + 2) + 2) * m.values_per_frame);
-    m.frame_lines.reserve(lines / (bones_with_dof + 2) + 2);
+    std::size_t frames = std::min(lines / (bones_with_dof + 2) + 2, limits.max_frames);
+    if (m.values_per_frame > 0) frames = std::min(frames, limits.max_values / m.values_per_frame);
+    m.values.reserve(frames * m.values_per_frame);
+    m.frame_lines.reserve(frames);
   }
+  if (m.values_per_frame > limits.max_values)
+    throw ParseError(skel.source, 0, "skeleton has " + std::to_string(m.values_per_frame) + " values per frame, over the limit of " +
+                                         std::to_string(limits.max_values));
   // Bones come in the same order in every frame: predict the next one from the
   // previous frame before falling back to the name table.
   std::vector<int> order_seen;
@@ -120,6 +131,12 @@ inline AmcMotion parse_amc(std::string_view text, const std::string& source, con
     if (f.size() == 1 && ((f[0].front() >= '0' && f[0].front() <= '9') || f[0].front() == '-' || f[0].front() == '+')) {
       finish_frame(r.line_number());
       const long n = r.to_long(f[0], "a frame number (integer)");
+      if (n < 0 || n > limits.max_frame_number)
+        r.fail("expected a frame number in [0, " + std::to_string(limits.max_frame_number) + "], got " + std::string(f[0]));
+      if (m.frames() >= limits.max_frames)
+        r.fail("more than " + std::to_string(limits.max_frames) + " frames (docs/skeleton.md, resource limits)");
+      if (std::size_t need = 0; !detail::checked_mul_le(m.frames() + 1, m.values_per_frame, limits.max_values, need))
+        r.fail("more than " + std::to_string(limits.max_values) + " values in the motion (docs/skeleton.md, resource limits)");
       if (expected_number >= 0 && n != expected_number)
         r.fail("expected frame number " + std::to_string(expected_number) + ", got " + std::to_string(n));
       expected_number = n + 1;
@@ -163,6 +180,9 @@ inline AmcMotion parse_amc(std::string_view text, const std::string& source, con
       if (!TextReader::parse_double(f[k + 1], v))  // the message is built only on failure
         r.fail("expected a number for " + std::string(bone_name) + " " + std::string(to_string(dofs[k])) + ", got '" +
                std::string(f[k + 1]) + "'");
+      if (!is_rotation(dofs[k]) && std::abs(v) > limits.max_translation)  // NaN passes: an invalid joint
+        r.fail("translation " + std::string(f[k + 1]) + " for " + std::string(bone_name) + " " + std::string(to_string(dofs[k])) +
+               " is out of bounds (at most " + detail::format_number(limits.max_translation) + " file units; docs/skeleton.md)");
       row[k] = is_rotation(dofs[k]) ? v * to_rad : v;
     }
   }
@@ -171,9 +191,9 @@ inline AmcMotion parse_amc(std::string_view text, const std::string& source, con
   return m;
 }
 
-inline AmcMotion load_amc(const std::filesystem::path& file, const AsfSkeleton& skel) {
-  const std::string text = read_text_file(file);
-  return parse_amc(text, file.string(), skel);
+inline AmcMotion load_amc(const std::filesystem::path& file, const AsfSkeleton& skel, const MocapLimits& limits = {}) {
+  const std::string text = read_text_file(file, limits.max_file_bytes);
+  return parse_amc(text, file.string(), skel, limits);
 }
 
 /// Pose of every bone in the capture frame, file units.

@@ -20,17 +20,20 @@
 #include <act/core/skeleton.hpp>
 #include <act/mocap/asf.hpp>  // detail::axis_rotation
 #include <act/mocap/joint_mapping.hpp>
+#include <act/mocap/limits.hpp>
 #include <act/mocap/text_reader.hpp>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <unordered_set>
 #include <utility>
 #include <vector>
 
@@ -84,11 +87,6 @@ struct BvhFile {
 
 namespace detail {
 
-struct Token {
-  std::string_view text;
-  std::size_t line;
-};
-
 inline bool parse_channel(std::string_view s, BvhChannel& c) noexcept {
   static constexpr std::string_view kNames[] = {"Xposition", "Yposition", "Zposition", "Xrotation", "Yrotation", "Zrotation"};
   for (int i = 0; i < 6; ++i)
@@ -99,103 +97,174 @@ inline bool parse_channel(std::string_view s, BvhChannel& c) noexcept {
   return false;
 }
 
+/// The tokens of the HIERARCHY section, read from the reader line by line as the parser asks
+/// for them (never all at once: memory does not grow with the section). The MOTION line ends
+/// them.
+class BvhTokens {
+ public:
+  explicit BvhTokens(TextReader& r) : r_(r) {}
+
+  /// The next token; false at the MOTION line or the end of the text.
+  bool next(std::string_view& tok) {
+    if (!fill()) return false;
+    tok = fields_[pos_++];
+    last_line_ = line_;
+    return true;
+  }
+  /// The next token without taking it.
+  bool peek(std::string_view& tok) {
+    if (!fill()) return false;
+    tok = fields_[pos_];
+    return true;
+  }
+  /// Line of the last token taken (0 before the first).
+  std::size_t last_line() const noexcept { return last_line_; }
+  /// The MOTION line has been read.
+  bool at_motion() const noexcept { return motion_; }
+
+ private:
+  bool fill() {
+    while (pos_ >= fields_.size()) {
+      if (done_) return false;
+      std::string_view line;
+      if (!r_.next_content_line(line)) {
+        done_ = true;
+        return false;
+      }
+      TextReader::split(line, fields_);
+      pos_ = 0;
+      line_ = r_.line_number();
+      if (iequals(fields_[0], "MOTION")) {
+        done_ = motion_ = true;
+        fields_.clear();
+        return false;
+      }
+    }
+    return true;
+  }
+  TextReader& r_;
+  std::vector<std::string_view> fields_;
+  std::size_t pos_ = 0, line_ = 0, last_line_ = 0;
+  bool done_ = false, motion_ = false;
+};
+
+/// The HIERARCHY grammar, iteratively (an explicit stack of open joints, bounded by
+/// MocapLimits::max_depth), so no file can exhaust the call stack:
+///   joint := (ROOT | JOINT) name '{' OFFSET x y z [CHANNELS n c1 .. cn] item* '}'
+///   item  := joint | End Site '{' OFFSET x y z '}'
 class BvhHierarchyParser {
  public:
-  BvhHierarchyParser(const std::vector<Token>& t, BvhFile& f, const TextReader& r) : t_(t), f_(f), r_(r) {}
+  BvhHierarchyParser(BvhTokens& t, BvhFile& f, const TextReader& r, const MocapLimits& lim) : t_(t), f_(f), r_(r), lim_(lim) {}
 
   void parse() {
-    if (t_.empty() || !iequals(t_[0].text, "ROOT")) fail(0, "expected 'ROOT <name>' after HIERARCHY");
-    joint(-1);
-    if (i_ != t_.size()) fail(i_, "expected MOTION after the root joint's closing '}', got '" + std::string(t_[i_].text) + "'");
+    std::string_view tok;
+    if (!t_.next(tok) || !iequals(tok, "ROOT")) fail("expected 'ROOT <name>' after HIERARCHY");
+    std::vector<int> open;  // joints whose '}' is still to come, the innermost last
+    open.push_back(header(-1));
+    while (!open.empty()) {
+      const std::string_view s = next("'JOINT', 'End Site' or '}'");
+      if (s == "}") {
+        open.pop_back();
+      } else if (iequals(s, "JOINT")) {
+        if (open.size() >= lim_.max_depth)
+          fail("joints nested deeper than " + std::to_string(lim_.max_depth) + " (docs/skeleton.md, resource limits)");
+        open.push_back(header(open.back()));
+      } else if (iequals(s, "End")) {
+        const std::size_t at = t_.last_line();
+        expect("Site");
+        expect("{");
+        const Eigen::Vector3d o = offset();
+        expect("}");
+        BvhJoint& self = f_.joints[static_cast<std::size_t>(open.back())];
+        if (self.has_end_site) r_.fail_at(at, "joint '" + self.name + "' has two End Sites");
+        self.has_end_site = true;
+        self.end_offset = o;
+      } else {
+        fail("expected 'JOINT', 'End Site' or '}', got '" + std::string(s) + "'");
+      }
+    }
+    if (t_.peek(tok)) {
+      (void)t_.next(tok);
+      fail("expected MOTION after the root joint's closing '}', got '" + std::string(tok) + "'");
+    }
   }
 
  private:
-  [[noreturn]] void fail(std::size_t at, const std::string& msg) const {
-    const std::size_t line = at < t_.size() ? t_[at].line : (t_.empty() ? f_.hierarchy_line : t_.back().line);
-    r_.fail_at(line, msg);
+  /// At the line of the last token taken (the hierarchy's first line before any).
+  [[noreturn]] void fail(const std::string& msg) const {
+    r_.fail_at(t_.last_line() != 0 ? t_.last_line() : f_.hierarchy_line, msg);
   }
   std::string_view next(const char* what) {
-    if (i_ >= t_.size()) fail(i_, std::string("hierarchy ends early: expected ") + what);
-    return t_[i_++].text;
+    std::string_view tok;
+    if (!t_.next(tok)) fail(std::string("hierarchy ends early: expected ") + what);
+    return tok;
   }
   void expect(std::string_view word) {
-    const std::size_t at = i_;
     const std::string_view got = next(std::string(word).c_str());
-    if (got != word) fail(at, "expected '" + std::string(word) + "', got '" + std::string(got) + "'");
+    if (got != word) fail("expected '" + std::string(word) + "', got '" + std::string(got) + "'");
   }
   double number(const char* what) {
-    const std::size_t at = i_;
     const std::string_view s = next(what);
     double v = 0;
-    if (!TextReader::parse_double(s, v)) fail(at, std::string("expected ") + what + ", got '" + std::string(s) + "'");
+    if (!TextReader::parse_double(s, v)) fail(std::string("expected ") + what + ", got '" + std::string(s) + "'");
     return v;
   }
   Eigen::Vector3d offset() {
     expect("OFFSET");
     Eigen::Vector3d o;
-    for (int k = 0; k < 3; ++k) o[k] = number("an OFFSET component (number)");
+    for (int k = 0; k < 3; ++k) {
+      const std::string_view s = next("an OFFSET component (number)");
+      if (!TextReader::parse_double(s, o[k])) fail("expected an OFFSET component (number), got '" + std::string(s) + "'");
+      if (!std::isfinite(o[k])) fail("expected a finite OFFSET component, got '" + std::string(s) + "'");
+      if (!(std::abs(o[k]) <= lim_.max_offset))
+        fail("OFFSET component " + std::string(s) + " is out of bounds (at most " + format_number(lim_.max_offset) +
+             " file units; docs/skeleton.md, resource limits)");
+    }
     return o;
   }
 
-  void joint(int parent) {
-    ++i_;  // ROOT / JOINT
+  /// After ROOT/JOINT: name { OFFSET .. [CHANNELS ..]. Appends the joint, returns its index.
+  int header(int parent) {
     BvhJoint j;
-    j.line = i_ - 1 < t_.size() ? t_[i_ - 1].line : 0;
+    j.line = t_.last_line();
     j.name = std::string(next("a joint name"));
     j.parent = parent;
+    if (f_.joints.size() >= lim_.max_joints)
+      fail("more than " + std::to_string(lim_.max_joints) + " joints (docs/skeleton.md, resource limits)");
+    if (!names_.insert(j.name).second) fail("joint '" + j.name + "' defined twice");
     expect("{");
     j.offset = offset();
-    if (i_ < t_.size() && t_[i_].text == "CHANNELS") {
-      ++i_;
-      const std::size_t at = i_;
+    std::string_view tok;
+    if (t_.peek(tok) && tok == "CHANNELS") {
+      (void)next("CHANNELS");
       const double n = number("the channel count");
-      if (n < 0 || n > 6 || n != std::floor(n)) fail(at, "expected a channel count 0..6");
+      if (n < 0 || n > 6 || n != std::floor(n)) fail("expected a channel count 0..6");
       for (int k = 0; k < static_cast<int>(n); ++k) {
-        const std::size_t cat = i_;
         const std::string_view s = next("a channel name");
         BvhChannel c;
-        if (!parse_channel(s, c)) fail(cat, "expected a channel name (Xposition ... Zrotation), got '" + std::string(s) + "'");
+        if (!parse_channel(s, c)) fail("expected a channel name (Xposition ... Zrotation), got '" + std::string(s) + "'");
         j.channels.push_back(c);
       }
     }
     j.first_channel = f_.channel_count;
     f_.channel_count += j.channels.size();
-    const int me = static_cast<int>(f_.joints.size());
-    for (const BvhJoint& o : f_.joints)
-      if (o.name == j.name) fail(i_ - 1, "joint '" + j.name + "' defined twice");
     f_.joints.push_back(std::move(j));
-    while (true) {
-      const std::size_t at = i_;
-      const std::string_view s = next("'JOINT', 'End Site' or '}'");
-      if (s == "}") break;
-      if (iequals(s, "JOINT")) {
-        --i_;
-        joint(me);
-      } else if (iequals(s, "End")) {
-        expect("Site");
-        expect("{");
-        const Eigen::Vector3d o = offset();
-        expect("}");
-        BvhJoint& self = f_.joints[static_cast<std::size_t>(me)];
-        if (self.has_end_site) fail(at, "joint '" + self.name + "' has two End Sites");
-        self.has_end_site = true;
-        self.end_offset = o;
-      } else {
-        fail(at, "expected 'JOINT', 'End Site' or '}', got '" + std::string(s) + "'");
-      }
-    }
+    return static_cast<int>(f_.joints.size() - 1);
   }
 
-  const std::vector<Token>& t_;
+  BvhTokens& t_;
   BvhFile& f_;
   const TextReader& r_;
-  std::size_t i_ = 0;
+  const MocapLimits& lim_;
+  std::unordered_set<std::string> names_;
 };
 
 }  // namespace detail
 
-/// Parses BVH text. Throws ParseError naming the line and what was expected.
-inline BvhFile parse_bvh(std::string_view text, const std::string& source) {
+/// Parses BVH text. Throws ParseError naming the line and what was expected; `limits`
+/// bounds sizes and constants (act/mocap/limits.hpp).
+inline BvhFile parse_bvh(std::string_view text, const std::string& source, const MocapLimits& limits = {}) {
+  limits.validate();
   BvhFile f;
   f.source = source;
   TextReader r(text, source);
@@ -204,39 +273,47 @@ inline BvhFile parse_bvh(std::string_view text, const std::string& source) {
   if (!r.next_content_line(line)) r.fail_at(0, "empty file: expected HIERARCHY");
   if (!iequals(line, "HIERARCHY")) r.fail("expected 'HIERARCHY' on the first line, got '" + std::string(line.substr(0, 40)) + "'");
   f.hierarchy_line = r.line_number();
-  std::vector<detail::Token> tokens;
-  bool motion = false;
-  while (r.next_content_line(line)) {
-    TextReader::split(line, fields);
-    if (iequals(fields[0], "MOTION")) {
-      motion = true;
-      break;
-    }
-    for (std::string_view s : fields) tokens.push_back({s, r.line_number()});
+  {
+    detail::BvhTokens tokens(r);
+    detail::BvhHierarchyParser(tokens, f, r, limits).parse();
+    if (!tokens.at_motion()) r.fail_at(r.line_number(), "missing MOTION section after the hierarchy");
   }
-  detail::BvhHierarchyParser(tokens, f, r).parse();
-  if (!motion) r.fail_at(r.line_number(), "missing MOTION section after the hierarchy");
   // Frames: N
   if (!r.next_content_line(line)) r.fail("expected 'Frames: <count>' after MOTION (file ends)");
   TextReader::split(line, fields);
   if (fields.size() != 2 || !iequals(fields[0], "Frames:")) r.fail("expected 'Frames: <count>'");
   const long n = r.to_long(fields[1], "a frame count (integer)");
   if (n <= 0) r.fail("empty motion: expected 'Frames:' of at least 1, got " + std::to_string(n));
+  const std::size_t frames = static_cast<std::size_t>(n);
+  std::size_t values = 0;
+  if (frames > limits.max_frames)
+    r.fail("'Frames: " + std::to_string(n) + "' is over the limit of " + std::to_string(limits.max_frames) +
+           " frames (docs/skeleton.md, resource limits)");
+  if (!detail::checked_mul_le(frames, f.channel_count, limits.max_values, values))
+    r.fail("'Frames: " + std::to_string(n) + "' x " + std::to_string(f.channel_count) + " channels is over the limit of " +
+           std::to_string(limits.max_values) + " values (docs/skeleton.md, resource limits)");
   if (!r.next_content_line(line)) r.fail("expected 'Frame Time: <seconds>' (file ends)");
   TextReader::split(line, fields);
   if (fields.size() != 3 || !iequals(fields[0], "Frame") || !iequals(fields[1], "Time:")) r.fail("expected 'Frame Time: <seconds>'");
   f.frame_time = r.to_double(fields[2], "a frame time in seconds (number)");
   if (!(f.frame_time > 0) || !std::isfinite(f.frame_time)) r.fail("expected a positive frame time");
+  if (!(f.frame_time >= limits.min_frame_time_s && f.frame_time <= limits.max_frame_time_s))
+    r.fail("Frame Time " + std::string(fields[2]) + " s is out of bounds: expected " + detail::format_number(limits.min_frame_time_s) +
+           " to " + detail::format_number(limits.max_frame_time_s) + " s (docs/skeleton.md, resource limits)");
   // Which channels are rotations (stored in radians).
   std::vector<char> is_rot(f.channel_count, 0);
   for (const BvhJoint& j : f.joints)
     for (std::size_t k = 0; k < j.channels.size(); ++k) is_rot[j.first_channel + k] = j.channels[k] >= BvhChannel::Xrotation;
-  f.values.reserve(static_cast<std::size_t>(n) * f.channel_count);
+  // The announced count is only believed as far as the text can hold it: each value takes at
+  // least two characters (a digit and a separator).
+  const std::size_t room = text.size() / 2 + 1;
+  f.values.reserve(std::min(values, room));
+  f.frame_lines.reserve(std::min(frames, room));
   constexpr double kDeg = 3.14159265358979323846 / 180.0;
   while (r.next_line(line)) {
     const std::string_view t = TextReader::trim(line);
     if (t.empty()) continue;
-    if (f.frames() == static_cast<std::size_t>(n))
+    if (f.frames() == frames)
       r.fail("more frame lines than 'Frames: " + std::to_string(n) + "' announced");
     f.frame_lines.push_back(r.line_number());
     std::size_t k = 0, i = 0;
@@ -251,6 +328,9 @@ inline BvhFile parse_bvh(std::string_view text, const std::string& source) {
       const std::string_view s = t.substr(b, i - b);
       if (!TextReader::parse_double(s, v))
         r.fail("frame " + std::to_string(f.frames()) + ", value " + std::to_string(k + 1) + ": expected a number, got '" + std::string(s) + "'");
+      if (!is_rot[k] && std::abs(v) > limits.max_translation)  // NaN passes: an invalid joint
+        r.fail("frame " + std::to_string(f.frames()) + ", value " + std::to_string(k + 1) + ": translation " + std::string(s) +
+               " is out of bounds (at most " + detail::format_number(limits.max_translation) + " file units; docs/skeleton.md)");
       f.values.push_back(is_rot[k] ? v * kDeg : v);
       ++k;
     }
@@ -258,15 +338,15 @@ inline BvhFile parse_bvh(std::string_view text, const std::string& source) {
       r.fail("frame " + std::to_string(f.frames()) + ": expected " + std::to_string(f.channel_count) + " channel values, got " +
              std::to_string(k) + " (truncated frame?)");
   }
-  if (f.frames() != static_cast<std::size_t>(n))
+  if (f.frames() != frames)
     r.fail_at(r.line_number(), "truncated motion: 'Frames: " + std::to_string(n) + "' announced, " + std::to_string(f.frames()) +
                                    " frame lines found");
   return f;
 }
 
-inline BvhFile load_bvh(const std::filesystem::path& file) {
-  const std::string text = read_text_file(file);
-  return parse_bvh(text, file.string());
+inline BvhFile load_bvh(const std::filesystem::path& file, const MocapLimits& limits = {}) {
+  const std::string text = read_text_file(file, limits.max_file_bytes);
+  return parse_bvh(text, file.string(), limits);
 }
 
 /// Global pose of every BVH joint in the file's frame (y up) and units.

@@ -16,6 +16,7 @@
 #include <act/mocap/asf.hpp>
 #include <act/mocap/bvh.hpp>
 #include <act/mocap/joint_mapping.hpp>
+#include <act/mocap/limits.hpp>
 
 #include <cctype>
 #include <cmath>
@@ -31,6 +32,7 @@ struct LoadOptions {
   double amc_rate_hz = 120;     ///< AMC frame rate (CMU's capture rate)
   double bvh_metres_per_unit = 0;  ///< BVH length unit; <= 0 = the skeleton family's (bvh.hpp)
   NoseModel nose{};             ///< nose offset from the head end (ASF/AMC, cgspeed BVH; the template uses its eyes)
+  MocapLimits limits{};         ///< file size, joints, frames and physical bounds (act/mocap/limits.hpp)
 };
 
 enum class ClipFormat { Amc, Bvh };
@@ -82,20 +84,22 @@ inline std::filesystem::path find_asf(const std::filesystem::path& amc, const Lo
 
 /// Loads a clip as the 13-joint sequence in W at its native rate. See the file comment.
 inline SkeletonSequence<double> load_clip(const std::filesystem::path& file, const LoadOptions& opt = {}) {
-  if (!(opt.amc_rate_hz > 0) || !std::isfinite(opt.amc_rate_hz))
-    throw InvalidParameter("LoadOptions::amc_rate_hz", "must be positive and finite");
-  if (!std::isfinite(opt.bvh_metres_per_unit)) throw InvalidParameter("LoadOptions::bvh_metres_per_unit", "must be finite");
+  if (!(opt.amc_rate_hz >= kMinClipRateHz && opt.amc_rate_hz <= kMaxClipRateHz))
+    throw InvalidParameter("LoadOptions::amc_rate_hz", "must be in [1, 10000] Hz");
+  if (!std::isfinite(opt.bvh_metres_per_unit) || opt.bvh_metres_per_unit > 1e3)
+    throw InvalidParameter("LoadOptions::bvh_metres_per_unit", "must be finite and <= 1000 (<= 0: the family's unit)");
+  opt.limits.validate();
   const ClipFormat fmt = clip_format(file);
   if (fmt == ClipFormat::Amc) {
     {
       std::error_code ec;
       if (!std::filesystem::is_regular_file(file, ec)) throw ParseError(file.string(), 0, "cannot open: no such regular file");
     }
-    const AsfSkeleton skel = load_asf(find_asf(file, opt));
-    const AmcMotion motion = load_amc(file, skel);
+    const AsfSkeleton skel = load_asf(find_asf(file, opt), opt.limits);
+    const AmcMotion motion = load_amc(file, skel, opt.limits);
     return amc_to_sequence(skel, motion, opt.amc_rate_hz, opt.nose);
   }
-  const BvhFile bvh = load_bvh(file);
+  const BvhFile bvh = load_bvh(file, opt.limits);
   return bvh_to_sequence(bvh, opt.bvh_metres_per_unit, opt.nose);
 }
 

@@ -9,34 +9,20 @@
 #pragma once
 
 #include <act/core/error.hpp>
+#include <act/core/text_file.hpp>
 
 #include <charconv>
 #include <cstddef>
-#include <filesystem>
-#include <fstream>
 #include <string>
 #include <string_view>
-#include <system_error>
 #include <utility>
 #include <vector>
 
 namespace act::mocap {
 
-/// Reads a whole text file. Throws ParseError (line 0) when it cannot be opened or read.
-inline std::string read_text_file(const std::filesystem::path& file) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(file, ec))
-    throw ParseError(file.string(), 0, "cannot open: no such regular file");
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw ParseError(file.string(), 0, "cannot open for reading");
-  in.seekg(0, std::ios::end);
-  const std::streamoff n = in.tellg();
-  if (n < 0) throw ParseError(file.string(), 0, "cannot read (size unknown)");
-  std::string text(static_cast<std::size_t>(n), '\0');
-  in.seekg(0, std::ios::beg);
-  if (n > 0 && !in.read(text.data(), n)) throw ParseError(file.string(), 0, "read failed");
-  return text;
-}
+/// Reads a whole text file (act/core/text_file.hpp: ParseError when missing, unreadable or
+/// over the size limit).
+using act::read_text_file;
 
 /// A cursor over the lines of a text held in memory. `source` is the name used in
 /// error messages (normally the file path). The text must outlive the reader.
