@@ -16,6 +16,7 @@
 #include <fstream>
 #include <iomanip>
 #include <new>
+#include <tuple>
 #include <vector>
 
 // Counts operator new calls, to check that a warm pipeline frame allocates nothing.
@@ -189,6 +190,50 @@ void test_bad_calibration() {
   c = paper_like_calibration();
   c.T = cv::Vec3d(0.25, 0, 0);  // right camera on the left
   ACT_CHECK_THROWS(StereoCamera::from_calibration(c), InvalidParameter, "T");
+
+  // Hostile text (issue 13), parsed in memory as the fuzz harness does: each ends in a
+  // ParseError naming the source and the line of the field, never a crash or a huge allocation.
+  save_stereo_calibration(tmp("act_good.yml"), paper_like_calibration());
+  std::string good;
+  {
+    std::ifstream in(tmp("act_good.yml"));
+    good.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  ACT_CHECK(parse_stereo_calibration(good, "mem.yml").image_size == cv::Size(752, 480));
+  auto with = [&](const std::string& key, const std::string& block) {  // replaces the value block of `key`
+    std::string t = good;
+    const std::size_t k = t.find("\n" + key + ":") + 1;
+    std::size_t e = t.find("\n", k);
+    while (e + 1 < t.size() && (t[e + 1] == ' ')) e = t.find("\n", e + 1);
+    return t.replace(k, e - k, key + ": " + block);
+  };
+  auto line_of = [](const std::string& t, const std::string& key) {
+    return std::to_string(std::count(t.begin(), t.begin() + static_cast<long>(t.find("\n" + key + ":") + 1), '\n') + 1);
+  };
+  const std::string mat = "!!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ ";
+  const std::vector<std::tuple<std::string, std::string, std::string>> bad = {
+      {"K1", mat + "460., 0., 375.5, 0., .inf, 239.5, 0., 0., 1. ]", "K1 holds NaN or infinity"},
+      {"K1", mat + "460., 0., 375.5, 0., 460., 239.5, 0.5, 0., 1. ]", "must be [fx s cx; 0 fy cy; 0 0 1]"},
+      {"K2", mat + "2e6, 0., 375.5, 0., 460., 239.5, 0., 0., 1. ]", "focal length over 1e6 px"},
+      {"R", mat + "1., 0., 0., 0., 2., 0., 0., 0., 1. ]", "R is not a rotation"},
+      {"T", "!!opencv-matrix\n   rows: 3\n   cols: 1\n   dt: d\n   data: [ -0.25, .nan, 0. ]", "T holds NaN or infinity"},
+      {"D1", "!!opencv-matrix\n   rows: 1\n   cols: 5\n   dt: d\n   data: [ 0., 1e300, 0., 0., 0. ]", "distortion coefficient"},
+      {"K1", "!!opencv-matrix\n   rows: 100000\n   cols: 100000\n   dt: d\n   data: [ 1. ]", "K1 has the wrong size (100000x100000)"},
+      {"K1", "!!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 1., 2. ]", "field K1 is not"},
+      {"image_size", "[ 1e300, 480 ]", "image_size is out of bounds"},
+      {"image_size", "[ 752, -480 ]", "image_size is out of bounds"},
+      {"image_size", "[ 100000, 100000 ]", "image_size is out of bounds"},
+  };
+  for (const auto& [key, block, text] : bad) {
+    const std::string t = with(key, block);
+    ACT_CHECK_THROWS(parse_stereo_calibration(t, "mem.yml"), ParseError, "mem.yml:" + line_of(t, key) + ": ");
+    ACT_CHECK_THROWS(parse_stereo_calibration(t, "mem.yml"), ParseError, text);
+  }
+  ACT_CHECK_THROWS(parse_stereo_calibration("%YAML:1.0\nK1: [ [ [ [\n", "mem.yml"), ParseError, "mem.yml");
+  ACT_CHECK_THROWS(parse_stereo_calibration("", "mem.yml"), ParseError, "mem.yml");
+  CalibrationLoadOptions small;
+  small.max_file_bytes = 100;
+  ACT_CHECK_THROWS(load_stereo_calibration(tmp("act_good.yml"), "", small), ParseError, "over the limit of 100 bytes");
 }
 
 // Rendered pairs at 3 to 8 m through the pipeline (ground-truth 2D keypoints, so that

@@ -15,6 +15,7 @@
 
 #include <act/core/error.hpp>
 #include <act/core/frames.hpp>
+#include <act/core/text_file.hpp>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -23,8 +24,10 @@
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
+#include <cstddef>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace act::perception {
@@ -112,110 +115,204 @@ struct CalibrationLoadOptions {
   double translation_to_m = 1.0;
   /// Used when the file has no image size (OpenCV's stereo_calib sample writes none).
   cv::Size default_image_size{0, 0};
+  /// Largest calibration file read (a real one is a few kB).
+  std::size_t max_file_bytes = std::size_t{1} << 20;
 };
+
+/// Bounds a calibration must keep (docs/perception.md): image sides, focal lengths,
+/// distortion coefficients, the baseline and how far R may be from a rotation.
+inline constexpr int kMaxCalibrationImageSide = 16384;     ///< px
+inline constexpr double kMaxFocalLengthPx = 1e6;
+inline constexpr double kMaxDistortionCoefficient = 1e4;
+inline constexpr double kMinBaselineM = 0.01, kMaxBaselineM = 2.0;
+inline constexpr double kRotationTolerance = 1e-3;         ///< max |R^T R - I| entry, |det R - 1|
 
 namespace detail {
 
-inline cv::Mat read_matrix(const cv::FileStorage& fs, const std::string& file, const char* const* names, int rows,
-                           int cols, bool required) {
+/// The first line (1-based) where `key` appears as a key: "key:" (YAML), "<key" (XML) or
+/// "\"key\"" (JSON); 0 when not found.
+inline std::size_t calibration_key_line(const std::string& text, const std::string& key) {
+  std::size_t line = 1, b = 0;
+  while (b <= text.size()) {
+    std::size_t e = text.find('\n', b);
+    if (e == std::string::npos) e = text.size();
+    const std::string l = text.substr(b, e - b);
+    const std::size_t k = l.find_first_not_of(" \t");
+    if (k != std::string::npos &&
+        (l.compare(k, key.size() + 1, key + ":") == 0 || l.compare(k, key.size() + 1, "<" + key) == 0 ||
+         l.compare(k, key.size() + 2, "\"" + key + "\"") == 0))
+      return line;
+    ++line;
+    b = e + 1;
+  }
+  return 0;
+}
+
+/// One text parsed by cv::FileStorage and where its errors point.
+struct CalibrationText {
+  const std::string& text;
+  const std::string& source;
+  [[noreturn]] void fail(const std::string& key, const std::string& message) const {
+    throw ParseError(source, key.empty() ? 0 : calibration_key_line(text, key), message);
+  }
+};
+
+/// A number node (int or real) in [lo, hi], else ParseError naming the key.
+inline double calibration_number(const CalibrationText& t, const cv::FileNode& n, const std::string& key, double lo, double hi) {
+  if (!n.isInt() && !n.isReal()) t.fail(key, "field " + key + " must be a number");
+  const double v = n.real();
+  if (!(v >= lo && v <= hi))
+    t.fail(key, "field " + key + " is out of bounds (" + std::to_string(static_cast<long>(lo)) + " to " +
+                    std::to_string(static_cast<long>(hi)) + ")");
+  return v;
+}
+
+inline cv::Mat read_matrix(const cv::FileStorage& fs, const CalibrationText& t, const char* const* names, int rows, int cols) {
   for (const char* const* n = names; *n != nullptr; ++n) {
     const cv::FileNode node = fs[*n];
     if (node.empty()) continue;
+    // An OpenCV matrix is a map {rows, cols, dt, data}. Its size is checked before OpenCV
+    // reads it, so a file cannot make it allocate more than a 4x4 matrix of any type.
+    if (!node.isMap()) t.fail(*n, std::string("field ") + *n + " is not an OpenCV matrix");
+    const cv::FileNode nr = node["rows"], nc = node["cols"], data = node["data"];
+    if (!nr.isInt() || !nc.isInt() || !data.isSeq()) t.fail(*n, std::string("field ") + *n + " is not an OpenCV matrix");
+    const int r = static_cast<int>(nr), c = static_cast<int>(nc);
+    if (r < 1 || r > 16 || c < 1 || c > 16 || data.size() > 64)
+      t.fail(*n, std::string("field ") + *n + " has the wrong size (" + std::to_string(r) + "x" + std::to_string(c) + ")");
     cv::Mat m;
     try {
       node >> m;
     } catch (const cv::Exception&) {
-      throw ParseError(file, 0, std::string("field ") + *n + " is not an OpenCV matrix");
+      t.fail(*n, std::string("field ") + *n + " is not an OpenCV matrix");
     }
-    if (m.empty()) throw ParseError(file, 0, std::string("field ") + *n + " is not an OpenCV matrix");
+    if (m.empty() || m.channels() != 1 || static_cast<std::size_t>(m.total()) != data.size())
+      t.fail(*n, std::string("field ") + *n + " is not a one-channel OpenCV matrix with rows x cols numbers");
     m.convertTo(m, CV_64F);
     const bool ok = cols < 0 ? (m.total() == 4 || m.total() == 5 || m.total() == 8 || m.total() == 12 ||
                                 m.total() == 14) && (m.rows == 1 || m.cols == 1)
                              : (m.rows * m.cols == rows * cols);
-    if (!ok) throw ParseError(file, 0, std::string("field ") + *n + " has the wrong size (" + std::to_string(m.rows) +
-                                           "x" + std::to_string(m.cols) + ")");
-    if (cv::countNonZero(m != m) > 0) throw ParseError(file, 0, std::string("field ") + *n + " holds NaN");
+    if (!ok) t.fail(*n, std::string("field ") + *n + " has the wrong size (" + std::to_string(m.rows) + "x" + std::to_string(m.cols) + ")");
+    if (!cv::checkRange(m)) t.fail(*n, std::string("field ") + *n + " holds NaN or infinity");
     return cols < 0 ? m.reshape(1, 1) : m.reshape(1, rows);
-  }
-  if (required) {
-    std::string all;
-    for (const char* const* n = names; *n != nullptr; ++n) all += (all.empty() ? "" : " or ") + std::string(*n);
-    throw ParseError(file, 0, "missing field " + all);
   }
   return {};
 }
 
-}  // namespace detail
-
-/// Reads a stereo calibration from one FileStorage file (YAML, XML or JSON) holding
-/// K1|M1|cameraMatrix1, D1|distCoeffs1, K2|M2|cameraMatrix2, D2|distCoeffs2, R, T and
-/// optionally image_size ([w, h]) or image_width + image_height. Pass a second file when
-/// intrinsics and extrinsics are split as stereo_calib writes them. Throws act::ParseError
-/// naming the file and field.
-inline StereoCalibration load_stereo_calibration(const std::string& file, const std::string& second_file = "",
-                                                 const CalibrationLoadOptions& opt = {}) {
-  if (!(opt.translation_to_m > 0) || !std::isfinite(opt.translation_to_m))
-    throw InvalidParameter("translation_to_m", "must be positive");
+/// What has been read so far of a calibration that may come in two files.
+struct CalibrationParts {
   StereoCalibration c;
+  bool got[6] = {false, false, false, false, false, false};  // K1 D1 K2 D2 R T
   bool have_size = false;
+};
+
+inline void read_calibration_text(const CalibrationText& t, const CalibrationLoadOptions& opt, CalibrationParts& p) {
   static const char* kK1[] = {"K1", "M1", "cameraMatrix1", nullptr};
   static const char* kK2[] = {"K2", "M2", "cameraMatrix2", nullptr};
   static const char* kD1[] = {"D1", "distCoeffs1", nullptr};
   static const char* kD2[] = {"D2", "distCoeffs2", nullptr};
   static const char* kR[] = {"R", nullptr};
   static const char* kT[] = {"T", nullptr};
-  bool got[6] = {false, false, false, false, false, false};
-  const std::string files[2] = {file, second_file};
-  for (const std::string& f : files) {
-    if (f.empty()) continue;
+  try {
     cv::FileStorage fs;
-    try {
-      if (!fs.open(f, cv::FileStorage::READ)) throw ParseError(f, 0, "cannot open calibration file");
-    } catch (const cv::Exception& e) {
-      throw ParseError(f, 0, std::string("not a readable OpenCV FileStorage file (") + e.err + ")");
-    }
+    if (!fs.open(t.text, cv::FileStorage::READ | cv::FileStorage::MEMORY)) t.fail("", "not a readable OpenCV FileStorage file");
     const char* const* lists[6] = {kK1, kD1, kK2, kD2, kR, kT};
     for (int i = 0; i < 6; ++i) {
-      if (got[i]) continue;
-      const cv::Mat m = detail::read_matrix(fs, f, lists[i], 3, (i == 1 || i == 3) ? -1 : (i == 5 ? 1 : 3), false);
+      if (p.got[i]) continue;
+      const cv::Mat m = read_matrix(fs, t, lists[i], 3, (i == 1 || i == 3) ? -1 : (i == 5 ? 1 : 3));
       if (m.empty()) continue;
-      got[i] = true;
+      p.got[i] = true;
       switch (i) {
-        case 0: c.K1 = cv::Matx33d(m.ptr<double>()); break;
-        case 1: c.D1 = m.clone(); break;
-        case 2: c.K2 = cv::Matx33d(m.ptr<double>()); break;
-        case 3: c.D2 = m.clone(); break;
-        case 4: c.R = cv::Matx33d(m.ptr<double>()); break;
-        default: c.T = cv::Vec3d(m.ptr<double>()) * opt.translation_to_m; break;
+        case 0: p.c.K1 = cv::Matx33d(m.ptr<double>()); break;
+        case 1: p.c.D1 = m.clone(); break;
+        case 2: p.c.K2 = cv::Matx33d(m.ptr<double>()); break;
+        case 3: p.c.D2 = m.clone(); break;
+        case 4: p.c.R = cv::Matx33d(m.ptr<double>()); break;
+        default: p.c.T = cv::Vec3d(m.ptr<double>()) * opt.translation_to_m; break;
       }
     }
-    if (!have_size) {
-      const cv::FileNode s = fs["image_size"].empty() ? fs["imageSize"] : fs["image_size"];
+    if (!p.have_size) {
+      const std::string key = fs["image_size"].empty() ? "imageSize" : "image_size";
+      const cv::FileNode s = fs[key];
+      const double side = kMaxCalibrationImageSide;
       if (!s.empty()) {
-        if (!s.isSeq() || s.size() != 2) throw ParseError(f, 0, "field image_size must be [width, height]");
-        c.image_size = cv::Size(static_cast<int>(s[0]), static_cast<int>(s[1]));
-        have_size = true;
+        if (!s.isSeq() || s.size() != 2) t.fail(key, "field " + key + " must be [width, height]");
+        p.c.image_size = cv::Size(static_cast<int>(calibration_number(t, s[0], key, 1, side)),
+                                  static_cast<int>(calibration_number(t, s[1], key, 1, side)));
+        p.have_size = true;
       } else if (!fs["image_width"].empty() && !fs["image_height"].empty()) {
-        c.image_size = cv::Size(static_cast<int>(fs["image_width"]), static_cast<int>(fs["image_height"]));
-        have_size = true;
+        p.c.image_size = cv::Size(static_cast<int>(calibration_number(t, fs["image_width"], "image_width", 1, side)),
+                                  static_cast<int>(calibration_number(t, fs["image_height"], "image_height", 1, side)));
+        p.have_size = true;
       }
     }
+  } catch (const cv::Exception& e) {
+    throw ParseError(t.source, 0, std::string("not a readable OpenCV FileStorage file (") + e.err + ")");
   }
+}
+
+inline StereoCalibration finish_calibration(const CalibrationText& t, const CalibrationLoadOptions& opt, CalibrationParts& p) {
   const char* names[6] = {"K1 (or M1)", "D1", "K2 (or M2)", "D2", "R", "T"};
   for (int i = 0; i < 6; ++i)
-    if (!got[i]) throw ParseError(second_file.empty() ? file : file + " + " + second_file, 0,
-                                  std::string("missing field ") + names[i]);
-  if (!have_size) c.image_size = opt.default_image_size;
-  if (c.image_size.width <= 0 || c.image_size.height <= 0)
-    throw ParseError(file, 0, "missing or non-positive image_size (give [width, height] or default_image_size)");
+    if (!p.got[i]) throw ParseError(t.source, 0, std::string("missing field ") + names[i]);
+  StereoCalibration& c = p.c;
+  if (!p.have_size) c.image_size = opt.default_image_size;
+  if (c.image_size.width <= 0 || c.image_size.height <= 0 || c.image_size.width > kMaxCalibrationImageSide ||
+      c.image_size.height > kMaxCalibrationImageSide)
+    t.fail(p.have_size ? "image_size" : "", "missing or out-of-bounds image_size (1 to " + std::to_string(kMaxCalibrationImageSide) +
+                                              " px a side; give [width, height] or default_image_size)");
   const double b = cv::norm(c.T);
-  if (!(b > 0.01 && b < 2.0))
-    throw ParseError(file, 0, "field T: baseline " + std::to_string(b) +
-                                  " is not a plausible number of metres (0.01 to 2); set translation_to_m "
-                                  "(1e-3 for millimetres)");
-  for (const cv::Matx33d* K : {&c.K1, &c.K2})
-    if (!((*K)(0, 0) > 0 && (*K)(1, 1) > 0)) throw ParseError(file, 0, "camera matrix with non-positive focal length");
+  if (!(b > kMinBaselineM && b < kMaxBaselineM))
+    t.fail("T", "field T: baseline " + std::to_string(b) +
+                    " is not a plausible number of metres (0.01 to 2); set translation_to_m (1e-3 for millimetres)");
+  for (const auto& [K, key] : {std::pair<const cv::Matx33d*, const char*>{&c.K1, "K1"}, {&c.K2, "K2"}}) {
+    const cv::Matx33d& k = *K;
+    if (!(k(0, 0) > 0 && k(1, 1) > 0)) t.fail(key, std::string("camera matrix ") + key + " with non-positive focal length");
+    if (!(k(0, 0) <= kMaxFocalLengthPx && k(1, 1) <= kMaxFocalLengthPx))
+      t.fail(key, std::string("camera matrix ") + key + ": focal length over 1e6 px");
+    if (k(1, 0) != 0 || k(2, 0) != 0 || k(2, 1) != 0 || k(2, 2) != 1)
+      t.fail(key, std::string("camera matrix ") + key + " must be [fx s cx; 0 fy cy; 0 0 1]");
+  }
+  for (const auto& [D, key] : {std::pair<const cv::Mat*, const char*>{&c.D1, "D1"}, {&c.D2, "D2"}})
+    if (!(cv::norm(*D, cv::NORM_INF) <= kMaxDistortionCoefficient))
+      t.fail(key, std::string("field ") + key + ": a distortion coefficient over 1e4");
+  const cv::Matx33d e = c.R.t() * c.R - cv::Matx33d::eye();
+  if (!(cv::norm(e, cv::NORM_INF) <= kRotationTolerance && std::abs(cv::determinant(c.R) - 1) <= kRotationTolerance))
+    t.fail("R", "field R is not a rotation (R^T R = I, det R = 1, to 1e-3)");
   return c;
+}
+
+}  // namespace detail
+
+/// Parses a stereo calibration held in memory: one OpenCV FileStorage text (YAML, XML or
+/// JSON) holding K1|M1|cameraMatrix1, D1|distCoeffs1, K2|M2|cameraMatrix2, D2|distCoeffs2, R, T
+/// and optionally image_size ([w, h]) or image_width + image_height. `source` names it in
+/// errors. Throws act::ParseError naming the source and, where it can be found, the line of
+/// the field; every value is checked finite and within the bounds above.
+inline StereoCalibration parse_stereo_calibration(const std::string& text, const std::string& source,
+                                                  const CalibrationLoadOptions& opt = {}) {
+  if (!(opt.translation_to_m > 0) || !std::isfinite(opt.translation_to_m))
+    throw InvalidParameter("translation_to_m", "must be positive");
+  const detail::CalibrationText t{text, source};
+  detail::CalibrationParts p;
+  detail::read_calibration_text(t, opt, p);
+  return detail::finish_calibration(t, opt, p);
+}
+
+/// Reads a stereo calibration from one file (see parse_stereo_calibration), or from two when
+/// intrinsics and extrinsics are split as OpenCV's stereo_calib writes them.
+inline StereoCalibration load_stereo_calibration(const std::string& file, const std::string& second_file = "",
+                                                 const CalibrationLoadOptions& opt = {}) {
+  if (!(opt.translation_to_m > 0) || !std::isfinite(opt.translation_to_m))
+    throw InvalidParameter("translation_to_m", "must be positive");
+  detail::CalibrationParts p;
+  const std::string text = read_text_file(file, opt.max_file_bytes);
+  detail::read_calibration_text({text, file}, opt, p);
+  if (second_file.empty()) return detail::finish_calibration({text, file}, opt, p);
+  const std::string text2 = read_text_file(second_file, opt.max_file_bytes);
+  detail::read_calibration_text({text2, second_file}, opt, p);
+  // A field that fails the final checks is in whichever file gave it; name both.
+  const std::string both = file + " + " + second_file, no_text;
+  return detail::finish_calibration({no_text, both}, opt, p);
 }
 
 /// Writes a calibration the way load_stereo_calibration reads it (and OpenCV tools do).
