@@ -35,6 +35,7 @@
 // Per frame: no allocation, no exception, every output field finite.
 #pragma once
 
+#include <act/core/angles.hpp>
 #include <act/core/error.hpp>
 #include <act/core/frames.hpp>
 #include <act/core/skeleton.hpp>
@@ -60,8 +61,8 @@ enum class HoldMode : std::uint8_t {
   position,   ///< keep the previous camera position (re-aimed at the current centre)
 };
 
-template <typename Scalar>
-constexpr Scalar deg(Scalar degrees) noexcept { return degrees * frames::pi<Scalar>() / Scalar(180); }
+/// Degrees to radians, kept here under its old name: the helper lives in act/core/angles.hpp.
+using act::deg;
 
 template <typename Scalar = double>
 struct ViewpointOptions {
