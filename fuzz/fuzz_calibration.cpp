@@ -1,7 +1,9 @@
 // fuzz/fuzz_calibration.cpp: libFuzzer harness of the stereo calibration reader
-// (act/perception/stereo_camera.hpp, parse_stereo_calibration: OpenCV FileStorage YAML, XML or
-// JSON), then the rectification of a calibration that parses, when its image is small enough
-// to keep an execution fast.
+// (act/perception/stereo_camera.hpp, parse_stereo_calibration, and calibration_file.hpp: the
+// OpenCV FileStorage YAML, XML and JSON act reads), then the rectification of a calibration
+// that parses, when its image is small enough to keep an execution fast. (Its first runs,
+// through cv::FileStorage, found OpenCV's parser hanging and throwing std::length_error:
+// fuzz/regressions/calibration/; act reads the text itself since.)
 //
 // Contract: any input ends in a calibration or an act::ParseError (act::InvalidParameter from
 // the rectification, for a rig whose right camera is not on the right). Anything else (another

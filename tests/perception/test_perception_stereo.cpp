@@ -107,7 +107,7 @@ void test_frames() {
 
 void test_calibration() {
   const StereoCalibration c = paper_like_calibration();
-  for (const char* name : {"act_calib.yml", "act_calib.xml"}) {
+  for (const char* name : {"act_calib.yml", "act_calib.xml", "act_calib.json"}) {
     save_stereo_calibration(tmp(name), c);
     const StereoCalibration r = load_stereo_calibration(tmp(name));
     ACT_CHECK(cv::norm(cv::Mat(r.K1), cv::Mat(c.K1)) < 1e-12 && cv::norm(r.D2, c.D2) < 1e-12);
@@ -230,6 +230,34 @@ void test_bad_calibration() {
     ACT_CHECK_THROWS(parse_stereo_calibration(t, "mem.yml"), ParseError, text);
   }
   ACT_CHECK_THROWS(parse_stereo_calibration("%YAML:1.0\nK1: [ [ [ [\n", "mem.yml"), ParseError, "mem.yml");
+  // What else OpenCV writes beside the fields (strings, counts, maps, block sequences) and
+  // hand-edits (comments, quoted keys) are read past; the size may be a block sequence.
+  {
+    cv::FileStorage f(tmp("act_extra.yml"), cv::FileStorage::WRITE);
+    const StereoCalibration g = paper_like_calibration();
+    f << "calibration_time" << "Mon Dec 14 2026" << "nframes" << 12 << "board" << "{" << "w" << 9 << "h" << 6 << "}"
+      << "image_size" << "[" << 752 << 480 << "]" << "K1" << cv::Mat(g.K1) << "D1" << g.D1 << "K2" << cv::Mat(g.K2) << "D2" << g.D2
+      << "R" << cv::Mat(g.R) << "T" << cv::Mat(g.T);
+  }
+  ACT_CHECK(load_stereo_calibration(tmp("act_extra.yml")).image_size == cv::Size(752, 480));
+  {
+    std::string t = good;
+    t.insert(t.find("\nK1:") + 1, "# the left camera\n\"K0\": 3   # not read\n");
+    ACT_CHECK(parse_stereo_calibration(t, "mem.yml").K1(0, 0) == paper_like_calibration().K1(0, 0));
+  }
+  // Fuzz findings (fuzz/regressions/calibration/): OpenCV's own parser hung for ever on the
+  // first and threw std::length_error on the second; both are ParseErrors at once now.
+  ACT_CHECK_THROWS(parse_stereo_calibration("%YAML:1.0*--0.25 3\n   co!s: 1\n.0*--0.25 3\n   co!s: 1\n   :-5.   :-5.001]\n",
+                                            "hang.yml"),
+                   ParseError, "hang.yml:1: expected '%YAML:1.0'");
+  ACT_CHECK_THROWS(parse_stereo_calibration("%YAML:1.0*--0.25age_size: [ 752, 480 ]\n", "len.yml"), ParseError, "len.yml:1:");
+  ACT_CHECK_THROWS(parse_stereo_calibration("{ \"K1\": { \"type_id\": \"opencv-matrix\", \"rows\": 3, \"cols\": 3, \"data\": [ 1, 2 ",
+                                            "t.json"),
+                   ParseError, "t.json:1:");
+  ACT_CHECK_THROWS(parse_stereo_calibration("<?xml version=\"1.0\"?>\n<opencv_storage>\n<K1 type_id=\"opencv-matrix\">\n<rows>3",
+                                            "t.xml"),
+                   ParseError, "t.xml:4:");
+  ACT_CHECK_THROWS(parse_stereo_calibration(std::string(100000, '['), "deep.json"), ParseError, "deep.json");
   ACT_CHECK_THROWS(parse_stereo_calibration("", "mem.yml"), ParseError, "mem.yml");
   CalibrationLoadOptions small;
   small.max_file_bytes = 100;

@@ -9,13 +9,15 @@
 // Transforms are tagged with their frames, Transform<S, To, From>, so that composing
 // T_WB * T_BC compiles and T_BC * T_WB does not.
 //
-// Calibration files are the YAML/XML that OpenCV's stereo calibration writes
-// (cv::FileStorage; samples/cpp/stereo_calib.cpp: intrinsics M1 D1 M2 D2, extrinsics R T).
+// Calibration files are the YAML/XML/JSON that OpenCV's stereo calibration writes
+// (cv::FileStorage; samples/cpp/stereo_calib.cpp: intrinsics M1 D1 M2 D2, extrinsics R T),
+// read by act's own reader (calibration_file.hpp: OpenCV's parsers hang on hostile text).
 #pragma once
 
 #include <act/core/error.hpp>
 #include <act/core/frames.hpp>
 #include <act/core/text_file.hpp>
+#include <act/perception/calibration_file.hpp>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -129,67 +131,41 @@ inline constexpr double kRotationTolerance = 1e-3;         ///< max |R^T R - I| 
 
 namespace detail {
 
-/// The first line (1-based) where `key` appears as a key: "key:" (YAML), "<key" (XML) or
-/// "\"key\"" (JSON); 0 when not found.
-inline std::size_t calibration_key_line(const std::string& text, const std::string& key) {
-  std::size_t line = 1, b = 0;
-  while (b <= text.size()) {
-    std::size_t e = text.find('\n', b);
-    if (e == std::string::npos) e = text.size();
-    const std::string l = text.substr(b, e - b);
-    const std::size_t k = l.find_first_not_of(" \t");
-    if (k != std::string::npos &&
-        (l.compare(k, key.size() + 1, key + ":") == 0 || l.compare(k, key.size() + 1, "<" + key) == 0 ||
-         l.compare(k, key.size() + 2, "\"" + key + "\"") == 0))
-      return line;
-    ++line;
-    b = e + 1;
-  }
-  return 0;
-}
-
-/// One text parsed by cv::FileStorage and where its errors point.
+/// One text read by read_calibration_entries and where its errors point.
 struct CalibrationText {
-  const std::string& text;
   const std::string& source;
+  const CalibrationEntries& entries;
   [[noreturn]] void fail(const std::string& key, const std::string& message) const {
-    throw ParseError(source, key.empty() ? 0 : calibration_key_line(text, key), message);
+    const auto it = entries.find(key);
+    throw ParseError(source, it == entries.end() ? 0 : it->second.line, message);
   }
 };
 
-/// A number node (int or real) in [lo, hi], else ParseError naming the key.
-inline double calibration_number(const CalibrationText& t, const cv::FileNode& n, const std::string& key, double lo, double hi) {
-  if (!n.isInt() && !n.isReal()) t.fail(key, "field " + key + " must be a number");
-  const double v = n.real();
-  if (!(v >= lo && v <= hi))
+/// A number entry in [lo, hi], else ParseError at its line.
+inline double calibration_number(const CalibrationText& t, const CalibrationValue& v, const std::string& key, std::size_t index,
+                                 double lo, double hi) {
+  if ((v.kind != CalibrationValue::Kind::number && v.kind != CalibrationValue::Kind::numbers) || index >= v.numbers.size())
+    t.fail(key, "field " + key + " must be a number");
+  const double x = v.numbers[index];
+  if (!(x >= lo && x <= hi))
     t.fail(key, "field " + key + " is out of bounds (" + std::to_string(static_cast<long>(lo)) + " to " +
                     std::to_string(static_cast<long>(hi)) + ")");
-  return v;
+  return x;
 }
 
-inline cv::Mat read_matrix(const cv::FileStorage& fs, const CalibrationText& t, const char* const* names, int rows, int cols) {
+/// The first of `names` present, as a rows x cols matrix (cols < 0: a distortion vector of
+/// 4, 5, 8, 12 or 14), checked finite; empty when none is present.
+inline cv::Mat read_matrix(const CalibrationText& t, const char* const* names, int rows, int cols) {
   for (const char* const* n = names; *n != nullptr; ++n) {
-    const cv::FileNode node = fs[*n];
-    if (node.empty()) continue;
-    // An OpenCV matrix is a map {rows, cols, dt, data}. Its size is checked before OpenCV
-    // reads it, so a file cannot make it allocate more than a 4x4 matrix of any type.
-    if (!node.isMap()) t.fail(*n, std::string("field ") + *n + " is not an OpenCV matrix");
-    const cv::FileNode nr = node["rows"], nc = node["cols"], data = node["data"];
-    if (!nr.isInt() || !nc.isInt() || !data.isSeq()) t.fail(*n, std::string("field ") + *n + " is not an OpenCV matrix");
-    const int r = static_cast<int>(nr), c = static_cast<int>(nc);
-    if (r < 1 || r > 16 || c < 1 || c > 16 || data.size() > 64)
-      t.fail(*n, std::string("field ") + *n + " has the wrong size (" + std::to_string(r) + "x" + std::to_string(c) + ")");
-    cv::Mat m;
-    try {
-      node >> m;
-    } catch (const cv::Exception&) {
-      t.fail(*n, std::string("field ") + *n + " is not an OpenCV matrix");
-    }
-    if (m.empty() || m.channels() != 1 || static_cast<std::size_t>(m.total()) != data.size())
-      t.fail(*n, std::string("field ") + *n + " is not a one-channel OpenCV matrix with rows x cols numbers");
-    m.convertTo(m, CV_64F);
-    const bool ok = cols < 0 ? (m.total() == 4 || m.total() == 5 || m.total() == 8 || m.total() == 12 ||
-                                m.total() == 14) && (m.rows == 1 || m.cols == 1)
+    const auto it = t.entries.find(*n);
+    if (it == t.entries.end()) continue;
+    const CalibrationValue& v = it->second;
+    if (v.kind != CalibrationValue::Kind::matrix) t.fail(*n, std::string("field ") + *n + " is not an OpenCV matrix");
+    cv::Mat m(v.rows, v.cols, CV_64F);
+    for (int r = 0; r < v.rows; ++r)
+      for (int c = 0; c < v.cols; ++c) m.at<double>(r, c) = v.numbers[static_cast<std::size_t>(r * v.cols + c)];
+    const std::size_t total = m.total();
+    const bool ok = cols < 0 ? (total == 4 || total == 5 || total == 8 || total == 12 || total == 14) && (m.rows == 1 || m.cols == 1)
                              : (m.rows * m.cols == rows * cols);
     if (!ok) t.fail(*n, std::string("field ") + *n + " has the wrong size (" + std::to_string(m.rows) + "x" + std::to_string(m.cols) + ")");
     if (!cv::checkRange(m)) t.fail(*n, std::string("field ") + *n + " holds NaN or infinity");
@@ -203,6 +179,8 @@ struct CalibrationParts {
   StereoCalibration c;
   bool got[6] = {false, false, false, false, false, false};  // K1 D1 K2 D2 R T
   bool have_size = false;
+  std::size_t line[6] = {0, 0, 0, 0, 0, 0};  // where each came from
+  std::size_t size_line = 0;
 };
 
 inline void read_calibration_text(const CalibrationText& t, const CalibrationLoadOptions& opt, CalibrationParts& p) {
@@ -212,72 +190,74 @@ inline void read_calibration_text(const CalibrationText& t, const CalibrationLoa
   static const char* kD2[] = {"D2", "distCoeffs2", nullptr};
   static const char* kR[] = {"R", nullptr};
   static const char* kT[] = {"T", nullptr};
-  try {
-    cv::FileStorage fs;
-    if (!fs.open(t.text, cv::FileStorage::READ | cv::FileStorage::MEMORY)) t.fail("", "not a readable OpenCV FileStorage file");
-    const char* const* lists[6] = {kK1, kD1, kK2, kD2, kR, kT};
-    for (int i = 0; i < 6; ++i) {
-      if (p.got[i]) continue;
-      const cv::Mat m = read_matrix(fs, t, lists[i], 3, (i == 1 || i == 3) ? -1 : (i == 5 ? 1 : 3));
-      if (m.empty()) continue;
-      p.got[i] = true;
-      switch (i) {
-        case 0: p.c.K1 = cv::Matx33d(m.ptr<double>()); break;
-        case 1: p.c.D1 = m.clone(); break;
-        case 2: p.c.K2 = cv::Matx33d(m.ptr<double>()); break;
-        case 3: p.c.D2 = m.clone(); break;
-        case 4: p.c.R = cv::Matx33d(m.ptr<double>()); break;
-        default: p.c.T = cv::Vec3d(m.ptr<double>()) * opt.translation_to_m; break;
+  const char* const* lists[6] = {kK1, kD1, kK2, kD2, kR, kT};
+  for (int i = 0; i < 6; ++i) {
+    if (p.got[i]) continue;
+    const cv::Mat m = read_matrix(t, lists[i], 3, (i == 1 || i == 3) ? -1 : (i == 5 ? 1 : 3));
+    if (m.empty()) continue;
+    p.got[i] = true;
+    for (const char* const* n = lists[i]; *n != nullptr; ++n)
+      if (const auto it = t.entries.find(*n); it != t.entries.end()) {
+        p.line[i] = it->second.line;
+        break;
       }
+    switch (i) {
+      case 0: p.c.K1 = cv::Matx33d(m.ptr<double>()); break;
+      case 1: p.c.D1 = m.clone(); break;
+      case 2: p.c.K2 = cv::Matx33d(m.ptr<double>()); break;
+      case 3: p.c.D2 = m.clone(); break;
+      case 4: p.c.R = cv::Matx33d(m.ptr<double>()); break;
+      default: p.c.T = cv::Vec3d(m.ptr<double>()) * opt.translation_to_m; break;
     }
-    if (!p.have_size) {
-      const std::string key = fs["image_size"].empty() ? "imageSize" : "image_size";
-      const cv::FileNode s = fs[key];
-      const double side = kMaxCalibrationImageSide;
-      if (!s.empty()) {
-        if (!s.isSeq() || s.size() != 2) t.fail(key, "field " + key + " must be [width, height]");
-        p.c.image_size = cv::Size(static_cast<int>(calibration_number(t, s[0], key, 1, side)),
-                                  static_cast<int>(calibration_number(t, s[1], key, 1, side)));
-        p.have_size = true;
-      } else if (!fs["image_width"].empty() && !fs["image_height"].empty()) {
-        p.c.image_size = cv::Size(static_cast<int>(calibration_number(t, fs["image_width"], "image_width", 1, side)),
-                                  static_cast<int>(calibration_number(t, fs["image_height"], "image_height", 1, side)));
-        p.have_size = true;
-      }
+  }
+  if (!p.have_size) {
+    const double side = kMaxCalibrationImageSide;
+    const std::string key = t.entries.count("image_size") ? "image_size" : "imageSize";
+    if (const auto it = t.entries.find(key); it != t.entries.end()) {
+      if (it->second.kind != CalibrationValue::Kind::numbers || it->second.numbers.size() != 2)
+        t.fail(key, "field " + key + " must be [width, height]");
+      p.c.image_size = cv::Size(static_cast<int>(calibration_number(t, it->second, key, 0, 1, side)),
+                                static_cast<int>(calibration_number(t, it->second, key, 1, 1, side)));
+      p.have_size = true;
+      p.size_line = it->second.line;
+    } else if (t.entries.count("image_width") && t.entries.count("image_height")) {
+      p.c.image_size = cv::Size(static_cast<int>(calibration_number(t, t.entries.at("image_width"), "image_width", 0, 1, side)),
+                                static_cast<int>(calibration_number(t, t.entries.at("image_height"), "image_height", 0, 1, side)));
+      p.have_size = true;
+      p.size_line = t.entries.at("image_width").line;
     }
-  } catch (const cv::Exception& e) {
-    throw ParseError(t.source, 0, std::string("not a readable OpenCV FileStorage file (") + e.err + ")");
   }
 }
 
 inline StereoCalibration finish_calibration(const CalibrationText& t, const CalibrationLoadOptions& opt, CalibrationParts& p) {
+  auto fail = [&](std::size_t line, const std::string& message) { throw ParseError(t.source, line, message); };
   const char* names[6] = {"K1 (or M1)", "D1", "K2 (or M2)", "D2", "R", "T"};
   for (int i = 0; i < 6; ++i)
-    if (!p.got[i]) throw ParseError(t.source, 0, std::string("missing field ") + names[i]);
+    if (!p.got[i]) fail(0, std::string("missing field ") + names[i]);
   StereoCalibration& c = p.c;
   if (!p.have_size) c.image_size = opt.default_image_size;
   if (c.image_size.width <= 0 || c.image_size.height <= 0 || c.image_size.width > kMaxCalibrationImageSide ||
       c.image_size.height > kMaxCalibrationImageSide)
-    t.fail(p.have_size ? "image_size" : "", "missing or out-of-bounds image_size (1 to " + std::to_string(kMaxCalibrationImageSide) +
-                                              " px a side; give [width, height] or default_image_size)");
+    fail(p.size_line, "missing or out-of-bounds image_size (1 to " + std::to_string(kMaxCalibrationImageSide) +
+                          " px a side; give [width, height] or default_image_size)");
   const double b = cv::norm(c.T);
   if (!(b > kMinBaselineM && b < kMaxBaselineM))
-    t.fail("T", "field T: baseline " + std::to_string(b) +
-                    " is not a plausible number of metres (0.01 to 2); set translation_to_m (1e-3 for millimetres)");
-  for (const auto& [K, key] : {std::pair<const cv::Matx33d*, const char*>{&c.K1, "K1"}, {&c.K2, "K2"}}) {
-    const cv::Matx33d& k = *K;
-    if (!(k(0, 0) > 0 && k(1, 1) > 0)) t.fail(key, std::string("camera matrix ") + key + " with non-positive focal length");
-    if (!(k(0, 0) <= kMaxFocalLengthPx && k(1, 1) <= kMaxFocalLengthPx))
-      t.fail(key, std::string("camera matrix ") + key + ": focal length over 1e6 px");
+    fail(p.line[5], "field T: baseline " + std::to_string(b) +
+                        " is not a plausible number of metres (0.01 to 2); set translation_to_m (1e-3 for millimetres)");
+  for (int i : {0, 2}) {
+    const cv::Matx33d& k = i == 0 ? c.K1 : c.K2;
+    const std::string key = i == 0 ? "K1" : "K2";
+    if (!(k(0, 0) > 0 && k(1, 1) > 0)) fail(p.line[i], "camera matrix " + key + " with non-positive focal length");
+    if (!(k(0, 0) <= kMaxFocalLengthPx && k(1, 1) <= kMaxFocalLengthPx)) fail(p.line[i], "camera matrix " + key + ": focal length over 1e6 px");
     if (k(1, 0) != 0 || k(2, 0) != 0 || k(2, 1) != 0 || k(2, 2) != 1)
-      t.fail(key, std::string("camera matrix ") + key + " must be [fx s cx; 0 fy cy; 0 0 1]");
+      fail(p.line[i], "camera matrix " + key + " must be [fx s cx; 0 fy cy; 0 0 1]");
   }
-  for (const auto& [D, key] : {std::pair<const cv::Mat*, const char*>{&c.D1, "D1"}, {&c.D2, "D2"}})
-    if (!(cv::norm(*D, cv::NORM_INF) <= kMaxDistortionCoefficient))
-      t.fail(key, std::string("field ") + key + ": a distortion coefficient over 1e4");
+  for (int i : {1, 3})
+    if (!(cv::norm(i == 1 ? c.D1 : c.D2, cv::NORM_INF) <= kMaxDistortionCoefficient))
+      fail(p.line[i], std::string("field ") + (i == 1 ? "D1" : "D2") + ": a distortion coefficient over 1e4");
   const cv::Matx33d e = c.R.t() * c.R - cv::Matx33d::eye();
   if (!(cv::norm(e, cv::NORM_INF) <= kRotationTolerance && std::abs(cv::determinant(c.R) - 1) <= kRotationTolerance))
-    t.fail("R", "field R is not a rotation (R^T R = I, det R = 1, to 1e-3)");
+    fail(p.line[4], "field R is not a rotation (R^T R = I, det R = 1, to 1e-3)");
   return c;
 }
 
@@ -292,7 +272,8 @@ inline StereoCalibration parse_stereo_calibration(const std::string& text, const
                                                   const CalibrationLoadOptions& opt = {}) {
   if (!(opt.translation_to_m > 0) || !std::isfinite(opt.translation_to_m))
     throw InvalidParameter("translation_to_m", "must be positive");
-  const detail::CalibrationText t{text, source};
+  const CalibrationEntries entries = read_calibration_entries(text, source);
+  const detail::CalibrationText t{source, entries};
   detail::CalibrationParts p;
   detail::read_calibration_text(t, opt, p);
   return detail::finish_calibration(t, opt, p);
@@ -305,14 +286,17 @@ inline StereoCalibration load_stereo_calibration(const std::string& file, const 
   if (!(opt.translation_to_m > 0) || !std::isfinite(opt.translation_to_m))
     throw InvalidParameter("translation_to_m", "must be positive");
   detail::CalibrationParts p;
-  const std::string text = read_text_file(file, opt.max_file_bytes);
-  detail::read_calibration_text({text, file}, opt, p);
-  if (second_file.empty()) return detail::finish_calibration({text, file}, opt, p);
-  const std::string text2 = read_text_file(second_file, opt.max_file_bytes);
-  detail::read_calibration_text({text2, second_file}, opt, p);
-  // A field that fails the final checks is in whichever file gave it; name both.
-  const std::string both = file + " + " + second_file, no_text;
-  return detail::finish_calibration({no_text, both}, opt, p);
+  const CalibrationEntries first = read_calibration_entries(read_text_file(file, opt.max_file_bytes), file);
+  detail::read_calibration_text({file, first}, opt, p);
+  if (second_file.empty()) return detail::finish_calibration({file, first}, opt, p);
+  const CalibrationEntries second = read_calibration_entries(read_text_file(second_file, opt.max_file_bytes), second_file);
+  detail::read_calibration_text({second_file, second}, opt, p);
+  // A field that fails the final checks is in whichever file gave it; name both, no line.
+  const std::string both = file + " + " + second_file;
+  const CalibrationEntries none;
+  for (std::size_t& l : p.line) l = 0;
+  p.size_line = 0;
+  return detail::finish_calibration({both, none}, opt, p);
 }
 
 /// Writes a calibration the way load_stereo_calibration reads it (and OpenCV tools do).
