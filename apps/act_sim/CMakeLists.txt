@@ -5,7 +5,7 @@ if(NOT CLI11_FOUND OR NOT TARGET act::perception)
   return()
 endif()
 add_executable(act_sim main.cpp)
-target_link_libraries(act_sim PRIVATE act::core act::perception CLI11::CLI11 act_warnings)
+target_link_libraries(act_sim PRIVATE act::core act::perception act_apps_common CLI11::CLI11 act_warnings)
 install(TARGETS act_sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # The gnuplot scripts are committed here and compiled into the app, which writes them
 # next to its data and runs gnuplot on them (so an installed act_sim needs no repo files).
@@ -15,10 +15,17 @@ configure_file(${CMAKE_CURRENT_SOURCE_DIR}/plot_scripts.hpp.in ${CMAKE_CURRENT_B
 target_include_directories(act_sim PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS fig11.gp fig12.gp)
 
-# The README's first run, shortened: one CMU clip, both systems, plots and video.
+# The README's first command: no data, no option but --out (the synthetic walker and dancer).
+if(ACT_BUILD_TESTS)
+  add_test(NAME act_sim_first_run
+    COMMAND ${CMAKE_COMMAND} -DSIM=$<TARGET_FILE:act_sim> "-DARGS=" -DCLIPS=walker,dancer -DSET=synthetic -DENV_CLEAR=1
+            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/first_run -P ${CMAKE_CURRENT_SOURCE_DIR}/smoke_test.cmake)
+  set_tests_properties(act_sim_first_run PROPERTIES LABELS app TIMEOUT 300)
+endif()
+# The README's CMU run, shortened: one CMU clip, both systems, plots and video.
 if(ACT_BUILD_TESTS AND ACT_MOCAP_DIR)
   add_test(NAME act_sim_smoke
-    COMMAND ${CMAKE_COMMAND} -DSIM=$<TARGET_FILE:act_sim> -DCLIP=${ACT_MOCAP_DIR}/02_01.amc
-            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/smoke -P ${CMAKE_CURRENT_SOURCE_DIR}/smoke_test.cmake)
+    COMMAND ${CMAKE_COMMAND} -DSIM=$<TARGET_FILE:act_sim> "-DARGS=--clip|${ACT_MOCAP_DIR}/02_01.amc|--duration|2|--video"
+            -DCLIPS=02_01 -DSET=clip -DOUT=${CMAKE_CURRENT_BINARY_DIR}/smoke -P ${CMAKE_CURRENT_SOURCE_DIR}/smoke_test.cmake)
   set_tests_properties(act_sim_smoke PROPERTIES LABELS "mocap;app" TIMEOUT 300)
 endif()

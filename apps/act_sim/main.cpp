@@ -3,12 +3,13 @@
 // per-frame CSVs, the flown paths, a JSON summary, the Fig. 11 / Fig. 12 plots (gnuplot) and,
 // with --video, the footage of both cameras side by side. Runs without a display.
 //
+//   act_sim --out DIR                          no clip: the built-in synthetic walker and dancer
 //   act_sim --clip 02_01                       one clip (a file, or a name in $ACT_MOCAP_DIR)
 //   act_sim --clips DIR                        every .amc/.bvh in DIR
 //   act_sim --set slow --set fast              the paper's slow and fast sets (act::mocap)
-//   act_sim --help                             every option, with the paper's values
-#include <act/mocap/clip_sets.hpp>
-#include <act/mocap/load.hpp>
+//   act_sim --help                             every option, with the paper's values and its bounds
+// Every option is checked before anything runs (act_apps/cli.hpp): a bad value exits 1
+// naming the option, and the last line lists only the files actually written.
 #include <act/mocap/resample.hpp>
 #include <act/refinement/kalman_refiner.hpp>
 #include <act/render/footage_renderer.hpp>
@@ -16,12 +17,19 @@
 #include <act/sim/writers.hpp>
 #include <act/viewpoint/metrics.hpp>
 
+#include <act_apps/cli.hpp>
+#include <act_apps/clips.hpp>
+#include <act_apps/output.hpp>
+#include <act_apps/params.hpp>
+
 #include "plot_scripts.hpp"
 
 #include <CLI/CLI.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include <algorithm>
+#include <cctype>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -41,11 +49,14 @@ namespace {
 
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
+enum class Refiner { polynomial, kalman };
+enum class Perception { perfect, stereo };
+
 struct Options {
   std::vector<std::string> clip_args;
   std::string clips_dir;
   std::vector<std::string> sets;
-  std::string systems = "act,activetrack";
+  std::vector<std::string> systems{"act", "activetrack"};
   std::string out = "act_sim_out";
   bool video = false;
   bool plots = true;
@@ -53,58 +64,37 @@ struct Options {
   double rate = 25;
   double duration = 0;  // 0 = whole clip
   // Refinement (Sec. III.B)
-  std::string refiner = "polynomial";
+  Refiner refiner = Refiner::polynomial;
   int window = 15, order = 5;
   double weight = 200, voter_threshold = 0.5;
-  std::string voter_mode = "per-joint";
+  act::VoterMode voter_mode = act::VoterMode::PerJoint;
   // Viewpoint (Sec. IV.A)
   double r0 = 3, k = 0.4, gate = 1.5, pitch_min_deg = -45, pitch_max_deg = 15, min_height = 0.3;
-  std::string side = "nearer";
+  act::viewpoint::Side side = act::viewpoint::Side::nearer_camera;
   bool hold_replan = true;
   bool retreat = true;
   bool escape = true;
-  std::string heading = "paper";
+  act::cinematographer::Heading heading = act::cinematographer::Heading::paper;
   double escape_horizon = 2.0, escape_margin = 0.5;
   // Planning (Sec. IV.B)
   double vmax = 1.5, amax = 2.5, max_yaw_rate_deg = 1.5 / kDeg, stretch = 1.2, safety_radius = 2;
   int retries = 5;
-  std::string timing = "paper", fallback = "none", end = "rest", yaw_timing = "shared";
+  act::planning::TimingPolicy timing = act::planning::TimingPolicy::paper_stretch;
+  act::planning::Fallback fallback = act::planning::Fallback::none;
+  act::planning::EndCondition end = act::planning::EndCondition::rest;
+  act::planning::YawTiming yaw_timing = act::planning::YawTiming::shared;
   // Simulation
   double start_distance = 4, start_height = 1.5, start_bearing_deg = 0, lag = 0, fov_deg = 94;
   int substeps = 10;
   bool gimbal_pan = false;
   bool replan_from_reference = false;
-  std::string perception = "perfect";
+  Perception perception = Perception::perfect;
   double drop_joints = 0, drop_frames = 0, poison_joints = 0;
   double stereo_mount_pitch_deg = -15;
   act::sim::StereoNoiseParams stereo{};
-  unsigned long seed = 1;
+  std::uint64_t seed = 1;
   int video_width = 640;
 };
-
-fs::path resolve_clip(const std::string& arg) {
-  fs::path p(arg);
-  if (fs::is_regular_file(p)) return p;
-  const char* env = std::getenv("ACT_MOCAP_DIR");
-  if (env != nullptr && *env != '\0') {
-    const fs::path dir(env);
-    for (const char* ext : {"", ".amc", ".bvh"}) {
-      const fs::path q = dir / (arg + ext);
-      if (fs::is_regular_file(q)) return q;
-    }
-    throw std::runtime_error("clip '" + arg + "' not found as a file nor in ACT_MOCAP_DIR=" + dir.string());
-  }
-  throw std::runtime_error("clip '" + arg + "' is not a file, and ACT_MOCAP_DIR is not set to look it up by name");
-}
-
-std::vector<std::string> split(const std::string& s, char sep) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, sep))
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
 
 std::string system_label(const std::string& sys) { return sys == "act" ? "ACT" : "Active Track"; }
 
@@ -115,18 +105,18 @@ act::cinematographer::CinematographerParams<double> act_params(const Options& o)
   p.refinement.predictor.order = o.order;
   p.refinement.predictor.acceleration_weight = o.weight;
   p.refinement.voter.threshold = o.voter_threshold;
-  p.refinement.voter.mode = o.voter_mode == "whole-pose" ? act::VoterMode::WholePose : act::VoterMode::PerJoint;
+  p.refinement.voter.mode = o.voter_mode;
   p.viewpoint.r0 = o.r0;
   p.viewpoint.k = o.k;
   p.viewpoint.epsilon_threshold = o.gate;
   p.viewpoint.min_pitch = o.pitch_min_deg * kDeg;
   p.viewpoint.max_pitch = o.pitch_max_deg * kDeg;
   p.viewpoint.min_height = o.min_height;
-  p.viewpoint.side = o.side == "front" ? act::viewpoint::Side::front : act::viewpoint::Side::nearer_camera;
+  p.viewpoint.side = o.side;
   p.replan_held_views = o.hold_replan;
   p.retreat_on_rejection = o.retreat;
   p.escape_on_danger = o.escape;
-  p.heading = o.heading == "face-subject" ? act::cinematographer::Heading::face_subject : act::cinematographer::Heading::paper;
+  p.heading = o.heading;
   p.escape.horizon = o.escape_horizon;
   p.escape.margin = o.escape_margin;
   return p;
@@ -140,14 +130,59 @@ act::planning::ReplanParameters<double> plan_params(const Options& o) {
   p.stretch_factor = o.stretch;
   p.max_stretches = o.retries;
   p.safety_radius = o.safety_radius;
-  p.timing = o.timing == "minimal" ? act::planning::TimingPolicy::minimal_time : act::planning::TimingPolicy::paper_stretch;
-  p.fallback = o.fallback == "natural"  ? act::planning::Fallback::natural_end
-               : o.fallback == "brake"  ? act::planning::Fallback::brake
-               : o.fallback == "both"   ? act::planning::Fallback::natural_then_brake
-                                        : act::planning::Fallback::none;
-  p.end = o.end == "natural" ? act::planning::EndCondition::natural : act::planning::EndCondition::rest;
-  p.yaw_timing = o.yaw_timing == "own" ? act::planning::YawTiming::own : act::planning::YawTiming::shared;
+  p.timing = o.timing;
+  p.fallback = o.fallback;
+  p.end = o.end;
+  p.yaw_timing = o.yaw_timing;
   return p;
+}
+
+/// A usage error found after parsing (a combination of options, a clip's start state):
+/// the message names the options.
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// The cross-checks the library makes, said in options; then the library's own validation,
+/// whose field names are mapped back to the options that set them.
+void check_combinations(const Options& o) {
+  if (!(o.order < o.window)) throw UsageError("--order (" + std::to_string(o.order) + ") must be smaller than --window (" + std::to_string(o.window) + ")");
+  if (!(o.pitch_min_deg <= o.pitch_max_deg)) throw UsageError("--pitch-min must be <= --pitch-max");
+  if (!(o.r0 > o.safety_radius)) throw UsageError("--r0 must be larger than --safety-radius: every viewpoint would be inside the safety sphere");
+  const bool paper_rest = o.timing == act::planning::TimingPolicy::paper_stretch && o.end == act::planning::EndCondition::rest;
+  if (o.heading == act::cinematographer::Heading::face_subject && !paper_rest)
+    throw UsageError("--heading face-subject needs --timing paper and --end rest");
+  if (o.yaw_timing == act::planning::YawTiming::own && !paper_rest)
+    throw UsageError("--yaw-timing own needs --timing paper and --end rest");
+  if (o.stereo.outlier_depth_min > o.stereo.outlier_depth_max) throw UsageError("stereo outlier depths: min > max");
+  static const std::vector<std::pair<std::string, std::string>> kOption = {
+      {"camera_rate_hz", "--rate"}, {"window", "--window"}, {"order", "--order"}, {"acceleration_weight", "--weight"},
+      {"threshold", "--voter-threshold"}, {"r0", "--r0"}, {"k", "--k"}, {"epsilon_threshold", "--gate"},
+      {"min_pitch", "--pitch-min"}, {"max_pitch", "--pitch-max"}, {"min_height", "--min-height"},
+      {"limits.max_speed", "--vmax"}, {"limits.max_acceleration", "--amax"}, {"limits.max_yaw_rate", "--max-yaw-rate"},
+      {"stretch_factor", "--stretch"}, {"max_stretches", "--retries"}, {"safety_radius", "--safety-radius"},
+      {"escape.horizon", "--escape-horizon"}, {"escape.margin", "--escape-margin"}, {"heading", "--heading"},
+      {"yaw_timing", "--yaw-timing"}, {"end", "--end"}, {"viewpoint.r0", "--r0"}, {"viewpoint.min_pitch", "--pitch-min"},
+      {"pixel_sigma", "--stereo-pixel-sigma"}, {"disparity_sigma", "--stereo-disparity-sigma"},
+      {"limb_outlier_probability", "--stereo-outliers"}, {"drop_probability", "--stereo-drop"},
+      {"SimParams::substeps", "--substeps"}, {"InitialPose::distance_m", "--start-distance"},
+      {"InitialPose::height_m", "--start-height"}, {"InitialPose::bearing_deg", "--start-bearing"},
+      {"SimParams::tracking", "--lag"}, {"SimParams::vmax", "--vmax"}};
+  try {
+    auto p = act_params(o);
+    p.planning = plan_params(o);
+    act::cinematographer::Cinematographer<double> check(p);
+    act::cinematographer::ActiveTrackParams<double> ap;
+    ap.planning = p.planning;
+    ap.camera_rate_hz = o.rate;
+    ap.min_height = o.min_height;
+    ap.validate();
+    o.stereo.validate();
+  } catch (const act::InvalidParameter& e) {
+    for (const auto& [field, option] : kOption)
+      if (e.field() == field) throw UsageError(option + ": " + e.what());
+    throw;
+  }
 }
 
 // Metrics of the true pose (act::viewpoint's definitions).
@@ -179,7 +214,7 @@ ClipResult run_system(const std::string& sys, const act::sim::ClipReplay& clip, 
   sp_stereo.seed = o.seed;
   act::sim::StereoPerception stereo({}, sp_stereo, o.stereo_mount_pitch_deg * kDeg);
   act::sim::PerceptionModel& base =
-      o.perception == "stereo" ? static_cast<act::sim::PerceptionModel&>(stereo) : perfect;
+      o.perception == Perception::stereo ? static_cast<act::sim::PerceptionModel&>(stereo) : perfect;
   act::sim::FaultInjection faults(base, {o.drop_joints, o.drop_frames, o.poison_joints, o.seed});
   act::sim::PerceptionModel& perception =
       (o.drop_joints > 0 || o.drop_frames > 0 || o.poison_joints > 0) ? static_cast<act::sim::PerceptionModel&>(faults)
@@ -187,17 +222,9 @@ ClipResult run_system(const std::string& sys, const act::sim::ClipReplay& clip, 
   if (sys == "act") {
     auto p = act_params(o);
     p.planning = plan_params(o);
-    if (o.refiner == "kalman") {
-      act::cinematographer::CinematographerParams<double, act::KalmanRefinerParams> pk;
-      pk.camera_rate_hz = p.camera_rate_hz;
-      pk.viewpoint = p.viewpoint;
-      pk.planning = p.planning;
-      pk.replan_held_views = p.replan_held_views;
-      pk.retreat_on_rejection = p.retreat_on_rejection;
-      pk.escape_on_danger = p.escape_on_danger;
-      pk.heading = p.heading;
-      pk.escape = p.escape;
-      act::sim::ActSystem<act::KalmanRefiner<double>> s(pk);
+    if (o.refiner == Refiner::kalman) {
+      // Every field but the refiner's parameters, copied (act_apps/params.hpp checks the count).
+      act::sim::ActSystem<act::KalmanRefiner<double>> s(act::apps::with_refiner<act::KalmanRefinerParams>(p));
       return act::sim::simulate<act::sim::Segment>(clip, s, perception, sp, name, sys);
     }
     act::sim::ActSystem<> s(p);
@@ -254,12 +281,28 @@ void render_video(const ClipRun& run, const act::sim::ClipReplay& clip, const st
 
 bool have_gnuplot() { return std::system("command -v gnuplot > /dev/null 2>&1") == 0; }
 
+/// `s` in single quotes for the shell.
+std::string shell_quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+/// A word gnuplot can take in single quotes inside the shell's double quotes: letters,
+/// digits and . _ - kept, anything else made '_'.
+std::string plot_word(const std::string& s) {
+  std::string w = s;
+  for (char& c : w)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-')) c = '_';
+  return w;
+}
+
 void run_gnuplot(const fs::path& dir, const std::string& script_name, const char* script, const std::string& vars) {
   {
     std::ofstream s(dir / script_name);
     s << script;
   }
-  const std::string cmd = "cd '" + dir.string() + "' && gnuplot -e \"" + vars + "\" " + script_name + " 2>&1";
+  const std::string cmd = "cd " + shell_quote(dir.string()) + " && gnuplot -e \"" + vars + "\" " + script_name + " 2>&1";
   if (std::system(cmd.c_str()) != 0) std::cerr << "act_sim: gnuplot failed on " << (dir / script_name) << "\n";
 }
 
@@ -272,151 +315,202 @@ std::string pct(double f) {
 
 }  // namespace
 
+
 int main(int argc, char** argv) {
+  using act::apps::add_choice;
+  using act::apps::finite_range;
+  using act::apps::integer_range;
   Options o;
-  CLI::App app{"act_sim: films CMU MoCap clips with ACT and with an Active Track-style follower from the same start,\n"
-               "and reports the paper's viewpoint quality (Sec. VI.B, Fig. 11 and 12). Defaults are the paper's values."};
+  CLI::App app{"act_sim: films MoCap clips with ACT and with an Active Track-style follower from the same start,\n"
+               "and reports the paper's viewpoint quality (Sec. VI.B, Fig. 11 and 12). Defaults are the paper's values.\n"
+               "Without a clip it films the built-in synthetic walker and dancer (act/mocap/synthetic.hpp)."};
   app.get_formatter()->column_width(42);
   auto* g_in = "Input";
-  app.add_option("--clip", o.clip_args, "A clip file (.amc with its .asf beside it, or .bvh), or a clip name looked up in "
-                                       "$ACT_MOCAP_DIR (e.g. 02_01). Repeatable.")
-      ->group(g_in);
-  app.add_option("--clips", o.clips_dir, "Every .amc and .bvh file in this directory (batch).")->group(g_in);
-  app.add_option("--set", o.sets, "A named clip set: 'slow' (walks, 135_06, 120_09/11, zombie) or 'fast' (dances, runs), "
-                                  "from $ACT_MOCAP_DIR. Repeatable; Fig. 11 gets one panel per set.")
-      ->group(g_in);
-  app.add_option("--duration", o.duration, "Use only the first SECONDS of each clip (0 = whole clip).")->group(g_in);
+  const CLI::Validator clip_exists(
+      [](std::string& s) -> std::string {
+        try {
+          (void)act::apps::find_clip(s);
+        } catch (const std::exception& e) {
+          return e.what();
+        }
+        return {};
+      },
+      "CLIP", "CLIP");
+  app.add_option("--clip", o.clip_args, "A clip file (.amc with its .asf beside it, or .bvh), a clip name looked up in "
+                                       "$ACT_MOCAP_DIR (e.g. 02_01), or synthetic:walker / synthetic:dancer. Repeatable.")
+      ->check(clip_exists)->group(g_in);
+  app.add_option("--clips", o.clips_dir, "Every .amc and .bvh file in this directory (batch).")->check(CLI::ExistingDirectory)->group(g_in);
+  app.add_option("--set", o.sets, "A named clip set: 'slow' (walks, 135_06, 120_09/11, zombie) or 'fast' (dances, runs) from "
+                                  "$ACT_MOCAP_DIR, or 'synthetic' (the built-in walker and dancer, the default without a clip). "
+                                  "Repeatable; Fig. 11 gets one panel per set.")
+      ->check(act::apps::one_of(act::apps::clip_set_names()))->group(g_in);
+  app.add_option("--duration", o.duration, "Use only the first SECONDS of each clip (0 = whole clip).")
+      ->check(finite_range(0, 3600, "s"))->group(g_in);
   const char* g_out = "Output";
-  app.add_option("--systems", o.systems, "Comma-separated systems to compare: act, activetrack.")->capture_default_str()->group(g_out);
-  app.add_option("--out", o.out, "Output directory (created).")->capture_default_str()->group(g_out);
+  app.add_option("--systems", o.systems, "Comma-separated systems to compare: act, activetrack (the plots need both).")
+      ->delimiter(',')->check(act::apps::one_of({"act", "activetrack"}))->capture_default_str()->group(g_out);
+  app.add_option("--out", o.out, "Output directory (created).")->check(act::apps::output_dir())->capture_default_str()->group(g_out);
   app.add_flag("--video", o.video, "Render footage.avi (MJPG) per clip: each system's camera side by side, and still.png "
                                    "(the frames at 1/4, 1/2 and 3/4 of the clip).")
       ->group(g_out);
-  app.add_option("--video-width", o.video_width, "Width in px of each camera view in the video.")->capture_default_str()->group(g_out);
+  app.add_option("--video-width", o.video_width, "Width in px of each camera view in the video.")
+      ->check(integer_range(64, 3840))->capture_default_str()->group(g_out);
   app.add_flag("!--no-plots", o.plots, "Do not run gnuplot (the data files are still written).")->group(g_out);
   app.add_flag("-q,--quiet", o.quiet, "No progress bar.")->group(g_out);
 
   const char* g_sim = "Simulation";
-  app.add_option("--rate", o.rate, "Camera rate in Hz (the paper's stereo cameras: 25).")->capture_default_str()->group(g_sim);
-  app.add_option("--start-distance", o.start_distance, "Initial horizontal distance (m) of the drone in front of the subject.")
-      ->capture_default_str()->group(g_sim);
-  app.add_option("--start-height", o.start_height, "Initial height (m) of the drone above the subject's centre.")
-      ->capture_default_str()->group(g_sim);
+  app.add_option("--rate", o.rate, "Camera rate in Hz (the paper's stereo cameras: 25).")
+      ->check(finite_range(1, 240, "Hz"))->capture_default_str()->group(g_sim);
+  app.add_option("--start-distance", o.start_distance, "Initial horizontal distance (m) of the drone in front of the subject "
+                                                       "(the start must be outside --safety-radius).")
+      ->check(finite_range(0.1, 100, "m"))->capture_default_str()->group(g_sim);
+  app.add_option("--start-height", o.start_height, "Initial height (m) of the drone above the subject's centre (the start must "
+                                                   "be at least --min-height above the ground).")
+      ->check(finite_range(-100, 100, "m"))->capture_default_str()->group(g_sim);
   app.add_option("--start-bearing", o.start_bearing_deg, "Initial bearing (deg, CCW) of the drone from the subject's front.")
-      ->capture_default_str()->group(g_sim);
-  app.add_option("--lag", o.lag, "First-order tracking lag of the autopilot (s); 0 = ideal tracking.")->capture_default_str()->group(g_sim);
+      ->check(finite_range(-360, 360, "deg"))->capture_default_str()->group(g_sim);
+  app.add_option("--lag", o.lag, "First-order tracking lag of the autopilot (s); 0 = ideal tracking.")
+      ->check(finite_range(0, 5, "s"))->capture_default_str()->group(g_sim);
   app.add_flag("--replan-from-reference", o.replan_from_reference,
                "With --lag: re-plan from the reference being tracked instead of the flown state.")
       ->group(g_sim);
   app.add_option("--substeps", o.substeps, "Flown-path samples per frame (limit and clearance checks, path CSV).")
-      ->capture_default_str()->group(g_sim);
+      ->check(integer_range(1, 1000))->capture_default_str()->group(g_sim);
   app.add_flag("--gimbal-pan", o.gimbal_pan, "3-axis gimbal: the camera pans to centre the subject (the Zenmuse X3 can); "
                                              "default: it looks along the drone's body yaw and only pitches.")
       ->group(g_sim);
   app.add_option("--fov", o.fov_deg, "Horizontal field of view (deg) of the filming camera (Zenmuse X3: 94), 16:9.")
-      ->capture_default_str()->group(g_sim);
-  app.add_option("--perception", o.perception, "Perception model: perfect (the truth, the paper's Sec. VI.B) or stereo "
-                                               "(stereo-like noise of a rig fixed to the drone's front, act::sim::StereoNoise).")
-      ->capture_default_str()->group(g_sim);
+      ->check(finite_range(1, 179, "deg"))->capture_default_str()->group(g_sim);
+  add_choice(app, "--perception", o.perception, {{"perfect", Perception::perfect}, {"stereo", Perception::stereo}},
+             "Perception model: perfect (the truth, the paper's Sec. VI.B) or stereo (stereo-like noise of a rig fixed to the "
+             "drone's front, act::sim::StereoNoise).")
+      ->group(g_sim);
   app.add_option("--stereo-mount-pitch", o.stereo_mount_pitch_deg, "Stereo rig tilt (deg, down negative).")
-      ->capture_default_str()->group(g_sim);
-  app.add_option("--stereo-pixel-sigma", o.stereo.pixel_sigma, "Stereo: keypoint noise (px).")->capture_default_str()->group(g_sim);
+      ->check(finite_range(-90, 90, "deg"))->capture_default_str()->group(g_sim);
+  app.add_option("--stereo-pixel-sigma", o.stereo.pixel_sigma, "Stereo: keypoint noise (px).")
+      ->check(finite_range(0, 100, "px"))->capture_default_str()->group(g_sim);
   app.add_option("--stereo-disparity-sigma", o.stereo.disparity_sigma, "Stereo: disparity noise (px).")
-      ->capture_default_str()->group(g_sim);
+      ->check(finite_range(0, 100, "px"))->capture_default_str()->group(g_sim);
   app.add_option("--stereo-outliers", o.stereo.limb_outlier_probability, "Stereo: gross depth outlier probability per limb joint.")
-      ->capture_default_str()->group(g_sim);
+      ->check(finite_range(0, 1))->capture_default_str()->group(g_sim);
   app.add_option("--stereo-drop", o.stereo.drop_probability, "Stereo: probability a joint is not detected.")
-      ->capture_default_str()->group(g_sim);
-  app.add_option("--drop-joints", o.drop_joints, "Probability that a joint is missing in a frame.")->capture_default_str()->group(g_sim);
-  app.add_option("--drop-frames", o.drop_frames, "Probability that a whole frame is lost (all NaN).")->capture_default_str()->group(g_sim);
+      ->check(finite_range(0, 1))->capture_default_str()->group(g_sim);
+  app.add_option("--drop-joints", o.drop_joints, "Probability that a joint is missing in a frame.")
+      ->check(finite_range(0, 1))->capture_default_str()->group(g_sim);
+  app.add_option("--drop-frames", o.drop_frames, "Probability that a whole frame is lost (all NaN).")
+      ->check(finite_range(0, 1))->capture_default_str()->group(g_sim);
   app.add_option("--poison-joints", o.poison_joints, "Probability that a joint is NaN but flagged valid (a caller bug).")
-      ->capture_default_str()->group(g_sim);
-  app.add_option("--seed", o.seed, "Seed of the fault injection.")->capture_default_str()->group(g_sim);
+      ->check(finite_range(0, 1))->capture_default_str()->group(g_sim);
+  app.add_option("--seed", o.seed, "Seed of the fault injection and the stereo noise.")
+      ->check(integer_range<std::uint64_t>(0, UINT64_MAX))->capture_default_str()->group(g_sim);
 
   const char* g_ref = "Refinement (Sec. III.B)";
-  app.add_option("--refiner", o.refiner, "polynomial (the paper: predictor + voter) or kalman.")->capture_default_str()->group(g_ref);
-  app.add_option("--window,-N", o.window, "N: samples in the polynomial fit window.")->capture_default_str()->group(g_ref);
-  app.add_option("--order,-n", o.order, "n: polynomial order.")->capture_default_str()->group(g_ref);
-  app.add_option("--weight,-w", o.weight, "w: weight of the integrated squared acceleration (Eq. 3).")->capture_default_str()->group(g_ref);
+  add_choice(app, "--refiner", o.refiner, {{"polynomial", Refiner::polynomial}, {"kalman", Refiner::kalman}},
+             "polynomial (the paper: predictor + voter) or kalman.")
+      ->group(g_ref);
+  app.add_option("--window,-N", o.window, "N: samples in the polynomial fit window.")
+      ->check(integer_range(1, 32))->capture_default_str()->group(g_ref);
+  app.add_option("--order,-n", o.order, "n: polynomial order (< N).")->check(integer_range(0, 7))->capture_default_str()->group(g_ref);
+  app.add_option("--weight,-w", o.weight, "w: weight of the integrated squared acceleration (Eq. 3).")
+      ->check(finite_range(0, 1e6))->capture_default_str()->group(g_ref);
   app.add_option("--voter-threshold", o.voter_threshold, "Voter: a measurement farther than this (m) from the model is replaced.")
-      ->capture_default_str()->group(g_ref);
-  app.add_option("--voter-mode", o.voter_mode, "per-joint or whole-pose.")->capture_default_str()->group(g_ref);
+      ->check(finite_range(0.001, 10, "m"))->capture_default_str()->group(g_ref);
+  add_choice(app, "--voter-mode", o.voter_mode, {{"per-joint", act::VoterMode::PerJoint}, {"whole-pose", act::VoterMode::WholePose}},
+             "per-joint or whole-pose.")
+      ->group(g_ref);
 
   const char* g_vp = "Viewpoint (Sec. IV.A)";
-  app.add_option("--r0", o.r0, "Eq. 4: minimum camera distance r0 (m).")->capture_default_str()->group(g_vp);
-  app.add_option("--k", o.k, "Eq. 4: radius gain k (per m/s): r = r0 (1 + k v).")->capture_default_str()->group(g_vp);
-  app.add_option("--gate", o.gate, "Eq. 6: viewpoint-jump threshold on epsilon = lambda2 / lambda3.")->capture_default_str()->group(g_vp);
-  app.add_option("--pitch-min", o.pitch_min_deg, "Lowest camera look pitch (deg, looking down negative).")->capture_default_str()->group(g_vp);
-  app.add_option("--pitch-max", o.pitch_max_deg, "Highest camera look pitch (deg).")->capture_default_str()->group(g_vp);
-  app.add_option("--min-height", o.min_height, "Minimum flight height (m).")->capture_default_str()->group(g_vp);
-  app.add_option("--side", o.side, "Sign of the best-view axis: nearer (to the current camera) or front (of the torso).")
-      ->capture_default_str()->group(g_vp);
+  app.add_option("--r0", o.r0, "Eq. 4: minimum camera distance r0 (m), > --safety-radius.")
+      ->check(finite_range(0.1, 100, "m"))->capture_default_str()->group(g_vp);
+  app.add_option("--k", o.k, "Eq. 4: radius gain k (per m/s): r = r0 (1 + k v).")->check(finite_range(0, 10))->capture_default_str()->group(g_vp);
+  app.add_option("--gate", o.gate, "Eq. 6: viewpoint-jump threshold on epsilon = lambda2 / lambda3.")
+      ->check(finite_range(1, 1000))->capture_default_str()->group(g_vp);
+  app.add_option("--pitch-min", o.pitch_min_deg, "Lowest camera look pitch (deg, looking down negative; the gimbal: -90 to 30).")
+      ->check(finite_range(-89, 30, "deg"))->capture_default_str()->group(g_vp);
+  app.add_option("--pitch-max", o.pitch_max_deg, "Highest camera look pitch (deg).")
+      ->check(finite_range(-89, 30, "deg"))->capture_default_str()->group(g_vp);
+  app.add_option("--min-height", o.min_height, "Minimum flight height (m) above the ground.")
+      ->check(finite_range(0, 100, "m"))->capture_default_str()->group(g_vp);
+  add_choice(app, "--side", o.side, {{"nearer", act::viewpoint::Side::nearer_camera}, {"front", act::viewpoint::Side::front}},
+             "Sign of the best-view axis: nearer (to the current camera) or front (of the torso).")
+      ->group(g_vp);
   app.add_option("--replan-held", o.hold_replan, "Re-plan to a held view (gate/degenerate) that follows the subject; "
                                                "false = the literal 'do not move'.")
       ->capture_default_str()->group(g_vp);
   app.add_option("--retreat", o.retreat, "When the segment to the viewpoint is rejected, try one to the current bearing at the "
                                          "same radius (act's addition); false = keep flying, as the paper.")
       ->capture_default_str()->group(g_vp);
-
   app.add_option("--escape", o.escape, "Look-ahead safety (act's addition): when the plan to be flown comes within "
                                        "r_s + margin of the subject's predicted centre within the horizon, fly an escape "
                                        "segment instead; false = the paper's per-segment check only.")
       ->capture_default_str()->group(g_vp);
-  app.add_option("--heading", o.heading, "ACT's body yaw: paper (to the viewpoint's yaw over the segment's time) or "
-                                         "face-subject (to the subject's bearing over the yaw's own time: the body-fixed "
-                                         "stereo rig keeps the subject in view).")
-      ->check(CLI::IsMember({"paper", "face-subject"}))->capture_default_str()->group(g_vp);
-  app.add_option("--escape-horizon", o.escape_horizon, "Look-ahead horizon of --escape (s).")->capture_default_str()->group(g_vp);
-  app.add_option("--escape-margin", o.escape_margin, "Margin over r_s that --escape keeps (m).")->capture_default_str()->group(g_vp);
+  add_choice(app, "--heading", o.heading,
+             {{"paper", act::cinematographer::Heading::paper}, {"face-subject", act::cinematographer::Heading::face_subject}},
+             "ACT's body yaw: paper (to the viewpoint's yaw over the segment's time) or face-subject (to the subject's bearing "
+             "over the yaw's own time: the body-fixed stereo rig keeps the subject in view).")
+      ->group(g_vp);
+  app.add_option("--escape-horizon", o.escape_horizon, "Look-ahead horizon of --escape (s).")
+      ->check(finite_range(0.1, 10, "s"))->capture_default_str()->group(g_vp);
+  app.add_option("--escape-margin", o.escape_margin, "Margin over r_s that --escape keeps (m).")
+      ->check(finite_range(0, 10, "m"))->capture_default_str()->group(g_vp);
 
   const char* g_pl = "Planning (Sec. IV.B)";
-  app.add_option("--vmax", o.vmax, "Maximum speed (m/s).")->capture_default_str()->group(g_pl);
-  app.add_option("--amax", o.amax, "Maximum acceleration (m/s^2).")->capture_default_str()->group(g_pl);
+  app.add_option("--vmax", o.vmax, "Maximum speed (m/s).")->check(finite_range(0.1, 30, "m/s"))->capture_default_str()->group(g_pl);
+  app.add_option("--amax", o.amax, "Maximum acceleration (m/s^2).")->check(finite_range(0.1, 50, "m/s^2"))->capture_default_str()->group(g_pl);
   app.add_option("--max-yaw-rate", o.max_yaw_rate_deg, "Maximum yaw rate (deg/s; act's addition, the paper gives none).")
-      ->capture_default_str()->group(g_pl);
-  app.add_option("--stretch", o.stretch, "Duration stretch factor per infeasible try.")->capture_default_str()->group(g_pl);
+      ->check(finite_range(1, 1000, "deg/s"))->capture_default_str()->group(g_pl);
+  app.add_option("--stretch", o.stretch, "Duration stretch factor per infeasible try.")
+      ->check(finite_range(1.01, 10))->capture_default_str()->group(g_pl);
   app.add_option("--retries", o.retries, "Maximum stretches before giving up (then: keep flying the current segment).")
-      ->capture_default_str()->group(g_pl);
+      ->check(integer_range(0, 100))->capture_default_str()->group(g_pl);
   app.add_option("--safety-radius", o.safety_radius, "r_s: radius (m) of the safety sphere around the subject.")
-      ->capture_default_str()->group(g_pl);
-  app.add_option("--timing", o.timing, "paper (trapezoidal T, 1.2x stretches) or minimal (smallest certified T).")
-      ->capture_default_str()->group(g_pl);
-  app.add_option("--fallback", o.fallback, "When planning fails: none (the paper), natural, brake or both.")
-      ->capture_default_str()->group(g_pl);
-  app.add_option("--yaw-timing", o.yaw_timing, "shared (the paper: yaw over the segment's T) or own (yaw over its own "
-                                               "trapezoidal time, then held: the body-fixed stereo rig keeps facing the subject).")
-      ->check(CLI::IsMember({"shared", "own"}))->capture_default_str()->group(g_pl);
-  app.add_option("--end", o.end, "End condition of each segment: rest or natural.")->capture_default_str()->group(g_pl);
-  CLI11_PARSE(app, argc, argv);
+      ->check(finite_range(0, 20, "m"))->capture_default_str()->group(g_pl);
+  add_choice(app, "--timing", o.timing,
+             {{"paper", act::planning::TimingPolicy::paper_stretch}, {"minimal", act::planning::TimingPolicy::minimal_time}},
+             "paper (trapezoidal T, 1.2x stretches) or minimal (smallest certified T).")
+      ->group(g_pl);
+  add_choice(app, "--fallback", o.fallback,
+             {{"none", act::planning::Fallback::none}, {"natural", act::planning::Fallback::natural_end},
+              {"brake", act::planning::Fallback::brake}, {"both", act::planning::Fallback::natural_then_brake}},
+             "When planning fails: none (the paper), natural, brake or both.")
+      ->group(g_pl);
+  add_choice(app, "--yaw-timing", o.yaw_timing,
+             {{"shared", act::planning::YawTiming::shared}, {"own", act::planning::YawTiming::own}},
+             "shared (the paper: yaw over the segment's T) or own (yaw over its own trapezoidal time, then held: the "
+             "body-fixed stereo rig keeps facing the subject).")
+      ->group(g_pl);
+  add_choice(app, "--end", o.end, {{"rest", act::planning::EndCondition::rest}, {"natural", act::planning::EndCondition::natural}},
+             "End condition of each segment: rest or natural.")
+      ->group(g_pl);
+  ACT_APP_PARSE(app, argc, argv);
 
   try {
+    // 1. Every combination of options, before anything is loaded or written.
     g_fov_deg = o.fov_deg;
-    if (o.perception != "perfect" && o.perception != "stereo")
-      throw std::runtime_error("--perception: 'perfect' or 'stereo', not '" + o.perception + "'");
-    o.stereo.validate();
-    // Clips, grouped in sets.
-    std::vector<std::pair<std::string, fs::path>> clips;  // (set, file)
-    for (const auto& a : o.clip_args) clips.emplace_back("clip", resolve_clip(a));
+    std::vector<std::string> systems;
+    for (const char* sys : {"act", "activetrack"})  // one order for every table and plot (ACT first)
+      if (std::find(o.systems.begin(), o.systems.end(), sys) != o.systems.end()) systems.push_back(sys);
+    if (systems.empty()) throw UsageError("--systems: none given (act, activetrack)");
+    if (systems.size() != o.systems.size()) throw UsageError("--systems: a system is named twice");
+    check_combinations(o);
+
+    // 2. The clips, grouped in sets; without any, the synthetic subject.
+    std::vector<std::pair<std::string, act::apps::ClipSource>> sources;  // (set, clip)
+    for (const auto& a : o.clip_args) sources.emplace_back("clip", act::apps::find_clip(a));
     if (!o.clips_dir.empty()) {
-      std::vector<fs::path> files;
-      for (const auto& e : fs::directory_iterator(o.clips_dir))
-        if (e.is_regular_file() && (e.path().extension() == ".amc" || e.path().extension() == ".bvh")) files.push_back(e.path());
-      std::sort(files.begin(), files.end());
-      for (const auto& f : files) clips.emplace_back(fs::path(o.clips_dir).filename().string(), f);
+      const auto in_dir = act::apps::clips_in(o.clips_dir);
+      if (in_dir.empty()) throw UsageError("--clips: no .amc or .bvh file in " + o.clips_dir);
+      for (const auto& c : in_dir) sources.emplace_back(fs::path(o.clips_dir).filename().string(), c);
     }
-    for (const auto& s : o.sets) {
-      if (s != "slow" && s != "fast") throw std::runtime_error("--set: unknown set '" + s + "' (slow or fast)");
-      const auto add = [&](const auto& names) {
-        for (std::string_view n : names) clips.emplace_back(s, resolve_clip(std::string(n)));
-      };
-      if (s == "slow") add(act::mocap::kSlowClips);
-      else add(act::mocap::kFastClips);
-    }
-    if (clips.empty()) throw std::runtime_error("no clip given: use --clip, --clips or --set (see --help)");
-    const std::vector<std::string> systems = split(o.systems, ',');
-    for (const auto& s : systems)
-      if (s != "act" && s != "activetrack") throw std::runtime_error("--systems: unknown system '" + s + "'");
-    if (systems.empty()) throw std::runtime_error("--systems: none given");
+    for (const auto& s : o.sets)
+      for (const auto& c : act::apps::clip_set(s)) sources.emplace_back(s, c);
+    const bool no_clip = sources.empty();
+    if (no_clip)
+      for (const auto& c : act::apps::clip_set("synthetic")) sources.emplace_back("synthetic", c);
+    for (std::size_t i = 0; i < sources.size(); ++i)
+      for (std::size_t j = 0; j < i; ++j)
+        if (sources[i].second.name == sources[j].second.name)
+          throw UsageError("clip '" + sources[i].second.name + "' is given twice (its output directory would be shared)");
 
     act::sim::SimParams sp;
     sp.initial.distance_m = o.start_distance;
@@ -431,38 +525,61 @@ int main(int argc, char** argv) {
     sp.amax = o.amax;
     sp.best_view_axis = &best_view_axis;
     sp.projected_spread = &spread;
-    // Validate every parameter before the first clip runs (InvalidParameter names the field).
-    {
-      auto p = act_params(o);
-      p.planning = plan_params(o);
-      act::cinematographer::Cinematographer<double> check(p);
-      sp.validate();
-    }
+    sp.validate();
 
-    const fs::path out(o.out);
-    fs::create_directories(out);
-    std::vector<ClipSummary> summaries;
-    std::vector<std::string> set_order;
-    std::map<std::string, std::map<std::string, act::sim::AngleHistogram>> hist;  // set -> system -> histogram
-    std::vector<ClipRun> runs;
-    const bool bar = !o.quiet && clips.size() > 1;
-    for (std::size_t i = 0; i < clips.size(); ++i) {
-      const auto& [set, file] = clips[i];
-      if (std::find(set_order.begin(), set_order.end(), set) == set_order.end()) set_order.push_back(set);
-      const std::string name = file.stem().string();
-      if (bar) {
-        const int w = 30, done = static_cast<int>(w * i / clips.size());
-        std::cerr << "\r[" << std::string(done, '#') << std::string(w - done, ' ') << "] " << i << "/" << clips.size()
-                  << "  " << name << "          " << std::flush;
-      }
-      auto seq = act::mocap::resample(act::mocap::load_clip(file), o.rate);
+    // 3. Load every clip and check its start against the flight's limits: the drone starts
+    //    at least min_height above the ground and outside the safety sphere.
+    const double floor_z = act::viewpoint::ViewpointOptions<double>{}.ground_z + o.min_height;
+    std::vector<act::sim::ClipReplay> replays;
+    replays.reserve(sources.size());
+    for (const auto& [set, src] : sources) {
+      auto seq = act::mocap::resample(act::apps::load(src), o.rate);
       if (o.duration > 0) {
         std::size_t n = 0;
         while (n < seq.size() && seq.times[n] - seq.times.front() <= o.duration + 1e-9) ++n;
         seq.times.resize(n);
         seq.frames.resize(n);
       }
-      const act::sim::ClipReplay clip(std::move(seq));
+      replays.emplace_back(std::move(seq));
+      double pitch = 0;
+      const act::sim::DroneState start = act::sim::initial_state(replays.back().frame(0), sp.initial, pitch);
+      Eigen::Vector3d c;
+      act::centroid(replays.back().frame(0), c);
+      char b[256];
+      if (start.position.z() < floor_z) {
+        std::snprintf(b, sizeof b, "--start-height: %g m above the centre of '%s' starts the drone at z = %.2f m, below the "
+                      "minimum flight height %.2f m (--min-height)", o.start_height, src.name.c_str(), start.position.z(), floor_z);
+        throw UsageError(b);
+      }
+      if ((start.position - c).norm() < o.safety_radius) {
+        std::snprintf(b, sizeof b, "--start-distance / --start-height: the drone would start %.2f m from the centre of '%s', "
+                      "inside the %.2f m safety sphere (--safety-radius)", (start.position - c).norm(), src.name.c_str(), o.safety_radius);
+        throw UsageError(b);
+      }
+    }
+
+    // 4. Run and write.
+    if (no_clip)
+      std::cerr << "act_sim: no clip given: filming the built-in synthetic walker and dancer "
+                   "(--clip or --set for CMU clips; see --help)\n";
+    const fs::path out(o.out);
+    fs::create_directories(out);
+    act::apps::WrittenFiles written;
+    std::vector<ClipSummary> summaries;
+    std::vector<std::string> set_order;
+    std::map<std::string, std::map<std::string, act::sim::AngleHistogram>> hist;  // set -> system -> histogram
+    const bool bar = !o.quiet && sources.size() > 1;
+    const bool plots = o.plots && systems.size() == 2 && have_gnuplot();
+    for (std::size_t i = 0; i < sources.size(); ++i) {
+      const std::string& set = sources[i].first;
+      const std::string& name = sources[i].second.name;
+      const act::sim::ClipReplay& clip = replays[i];
+      if (std::find(set_order.begin(), set_order.end(), set) == set_order.end()) set_order.push_back(set);
+      if (bar) {
+        const int w = 30, done = static_cast<int>(w * i / sources.size());
+        std::cerr << "\r[" << std::string(done, '#') << std::string(w - done, ' ') << "] " << i << "/" << sources.size()
+                  << "  " << name << "          " << std::flush;
+      }
       ClipRun run{set, name, {}};
       const fs::path dir = out / name;
       fs::create_directories(dir);
@@ -470,14 +587,23 @@ int main(int argc, char** argv) {
         ClipResult r = run_system(sys, clip, name, o, sp);
         act::sim::write_frames_csv(dir / (sys + "_frames.csv"), r.frames);
         act::sim::write_path_csv(dir / (sys + "_path.csv"), r.path);
+        written.add(dir / (sys + "_frames.csv"));
+        written.add(dir / (sys + "_path.csv"));
         hist[set][sys].merge(r.summary.angles);
         summaries.push_back(r.summary);
         run.by_system.emplace(sys, std::move(r));
       }
-      if (o.video) render_video(run, clip, systems, o, dir);
-      if (o.plots && systems.size() == 2 && have_gnuplot())
+      if (o.video) {
+        render_video(run, clip, systems, o, dir);
+        written.add(dir / "footage.avi");
+        written.add(dir / "still.png");
+      }
+      if (plots) {
         run_gnuplot(dir, "fig12.gp", act_sim_plots::kFig12,
-                    "act='" + systems[0] + "_frames.csv'; at='" + systems[1] + "_frames.csv'; name='" + name + "'");
+                    "act='" + systems[0] + "_frames.csv'; at='" + systems[1] + "_frames.csv'; name='" + plot_word(name) + "'");
+        written.add(dir / "fig12.gp");
+        written.add(dir / "fig12.png");
+      }
       for (auto& [k, v] : run.by_system) {  // keep only the summaries in memory
         v.frames.clear();
         v.frames.shrink_to_fit();
@@ -485,24 +611,32 @@ int main(int argc, char** argv) {
         v.path.shrink_to_fit();
       }
     }
-    if (bar) std::cerr << "\r[" << std::string(30, '#') << "] " << clips.size() << "/" << clips.size() << std::string(30, ' ') << "\n";
+    if (bar) std::cerr << "\r[" << std::string(30, '#') << "] " << sources.size() << "/" << sources.size() << std::string(30, ' ') << "\n";
     act::sim::write_summaries_json(out / "summary.json", summaries);
+    written.add(out / "summary.json");
 
     // Fig. 11 data, one file per set: bin label, then the fraction per system.
     std::string set_words;
     for (const auto& s : set_order) {
-      std::ofstream f(out / ("fig11_" + s + ".dat"));
-      f << "# within30";
-      for (const auto& sys : systems) f << ' ' << hist[s][sys].fraction_within_30();
-      f << "\n";
-      for (int b = 0; b < act::sim::AngleHistogram::kBins; ++b) {
-        f << b * 15 << "-" << (b + 1) * 15;
-        for (const auto& sys : systems) f << ' ' << hist[s][sys].fraction(b);
+      {
+        std::ofstream f(out / ("fig11_" + s + ".dat"));
+        f << "# within30";
+        for (const auto& sys : systems) f << ' ' << hist[s][sys].fraction_within_30();
         f << "\n";
+        for (int b = 0; b < act::sim::AngleHistogram::kBins; ++b) {
+          f << b * 15 << "-" << (b + 1) * 15;
+          for (const auto& sys : systems) f << ' ' << hist[s][sys].fraction(b);
+          f << "\n";
+        }
       }
-      set_words += (set_words.empty() ? "" : " ") + s;
+      written.add(out / ("fig11_" + s + ".dat"));
+      set_words += (set_words.empty() ? "" : " ") + plot_word(s);
     }
-    if (o.plots && systems.size() == 2 && have_gnuplot()) run_gnuplot(out, "fig11.gp", act_sim_plots::kFig11, "sets='" + set_words + "'");
+    if (plots) {
+      run_gnuplot(out, "fig11.gp", act_sim_plots::kFig11, "sets='" + set_words + "'");
+      written.add(out / "fig11.gp");
+      written.add(out / "fig11.png");
+    }
 
     // The summary table.
     std::printf("\n%-12s %-12s %6s %8s %8s %8s %8s %8s %6s %6s %7s  %s\n", "clip", "system", "frames", "within30", "mean_deg",
@@ -522,9 +656,13 @@ int main(int argc, char** argv) {
                     hist[s][sys].total);
       std::printf("\n");
     }
-    std::printf("\nWrote %s/summary.json, per-clip CSVs%s%s\n", out.string().c_str(),
-                o.plots && have_gnuplot() ? ", fig11.png, <clip>/fig12.png" : "", o.video ? ", <clip>/footage.avi + still.png" : "");
+    std::printf("\nWrote %s\n", written.summary(out).c_str());
+    if (o.plots && !plots)
+      std::printf("(no plots: %s)\n", systems.size() != 2 ? "they compare both systems (--systems act,activetrack)" : "gnuplot not found");
     return 0;
+  } catch (const UsageError& e) {
+    std::cerr << "act_sim: " << e.what() << "\nRun with --help for more information.\n";
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << "act_sim: " << e.what() << "\n";
     return 1;
