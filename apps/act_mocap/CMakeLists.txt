@@ -1,6 +1,6 @@
 find_package(CLI11 CONFIG REQUIRED)
 add_executable(act_mocap main.cpp)
-target_link_libraries(act_mocap PRIVATE act::core CLI11::CLI11 act_warnings)
+target_link_libraries(act_mocap PRIVATE act::core act_apps_common CLI11::CLI11 act_warnings)
 install(TARGETS act_mocap RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} OPTIONAL)
 
 if(ACT_BUILD_TESTS)
@@ -12,6 +12,10 @@ if(ACT_BUILD_TESTS)
   endif()
   # A missing clip is an error naming the file, not a crash.
   add_test(NAME act_mocap_missing_clip COMMAND act_mocap ${CMAKE_CURRENT_BINARY_DIR}/no_such_clip.bvh)
-  set_tests_properties(act_mocap_missing_clip PROPERTIES LABELS app
-    PASS_REGULAR_EXPRESSION "act_mocap: [^\n]*no_such_clip.bvh: cannot open")
+  set_tests_properties(act_mocap_missing_clip PROPERTIES LABELS app ENVIRONMENT "ACT_MOCAP_DIR="
+    PASS_REGULAR_EXPRESSION "--clip: clip '[^\n]*no_such_clip.bvh' is not a file")
+  # Without a clip: the built-in synthetic walker (no data needed), resampled to 25 Hz.
+  add_test(NAME act_mocap_synthetic COMMAND act_mocap --csv ${CMAKE_CURRENT_BINARY_DIR}/walker_25hz.csv --rate 25)
+  set_tests_properties(act_mocap_synthetic PROPERTIES LABELS app ENVIRONMENT "ACT_MOCAP_DIR="
+    PASS_REGULAR_EXPRESSION "format +synthetic walker.*frames +2401\n.*never valid +none\n.*\\(501 rows at 25 Hz")
 endif()

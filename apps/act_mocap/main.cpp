@@ -1,12 +1,19 @@
 // act_mocap: summary of a CMU clip (ASF/AMC or BVH) and CSV export of its 13-joint
 // sequence in W (ENU, z up, metres), at the native or a chosen rate.
 //
+//   act_mocap                                the built-in synthetic walker (no data needed)
 //   act_mocap 60_01.amc                      summary (clip found in $ACT_MOCAP_DIR too)
 //   act_mocap 60_01.amc --csv out.csv --rate 30
 //   act_mocap 60_01.amc --frame-data pose.dat --at 5.0   one frame for gnuplot (docs/)
+//   act_mocap synthetic:dancer               the built-in dancer
+// Every option is checked before the clip is read (act_apps/cli.hpp): a bad value exits 1.
 #include <act/mocap/clip_stats.hpp>
 #include <act/mocap/load.hpp>
 #include <act/mocap/resample.hpp>
+
+#include <act_apps/cli.hpp>
+#include <act_apps/clips.hpp>
+#include <act_apps/output.hpp>
 
 #include <CLI/CLI.hpp>
 
@@ -19,13 +26,6 @@
 namespace fs = std::filesystem;
 
 namespace {
-
-fs::path resolve_clip(const fs::path& clip) {
-  if (fs::exists(clip) || clip.is_absolute()) return clip;
-  if (const char* d = std::getenv("ACT_MOCAP_DIR"); d != nullptr && *d != '\0' && fs::exists(fs::path(d) / clip))
-    return fs::path(d) / clip;
-  return clip;  // load_clip reports it missing
-}
 
 bool write_csv(const act::SkeletonSequence<double>& s, const fs::path& file) {
   std::FILE* f = std::fopen(file.string().c_str(), "w");
@@ -76,29 +76,53 @@ bool write_frame_data(const act::SkeletonSequence<double>& s, std::size_t i, con
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Summary and CSV export of a CMU MoCap clip as act's 13-joint skeleton (W: ENU, z up, metres)"};
-  std::string clip, asf, csv, frame_data;
+  using act::apps::finite_range;
+  CLI::App app{"Summary and CSV export of a MoCap clip as act's 13-joint skeleton (W: ENU, z up, metres)"};
+  std::string clip = "synthetic:walker", asf, csv, frame_data;
   double rate = 0, amc_rate = 120, at = 0;
-  app.add_option("clip,--clip", clip, ".amc (with its .asf) or .bvh; a bare name is also looked up in $ACT_MOCAP_DIR")->required();
-  app.add_option("--asf", asf, "skeleton for an .amc (default: NN_MM.amc -> NN.asf, nameK.amc -> name.asf)");
-  app.add_option("--amc-rate", amc_rate, "AMC frame rate in Hz (AMC files do not store it; CMU records at 120)")->check(CLI::PositiveNumber);
-  app.add_option("--csv", csv, "write the 13-joint sequence: time, then x y z per joint in act::Joint order, header row");
-  app.add_option("--rate", rate, "export at this rate in Hz, anti-aliased (act::mocap::resample); the summary is of the native clip")->check(CLI::PositiveNumber);
-  app.add_option("--frame-data", frame_data, "write one frame for gnuplot (joints, limbs, hip path); see docs/skeleton.md");
-  app.add_option("--at", at, "time in s of the --frame-data frame (nearest frame)")->check(CLI::NonNegativeNumber);
-  CLI11_PARSE(app, argc, argv);
+  const CLI::Validator clip_exists(
+      [](std::string& s) -> std::string {
+        try {
+          (void)act::apps::find_clip(s);
+        } catch (const std::exception& e) {
+          return e.what();
+        }
+        return {};
+      },
+      "CLIP", "CLIP");
+  app.add_option("clip,--clip", clip, ".amc (with its .asf) or .bvh; a bare name is also looked up in $ACT_MOCAP_DIR; "
+                                      "synthetic:walker (the default) or synthetic:dancer need no data")
+      ->check(clip_exists)->capture_default_str();
+  app.add_option("--asf", asf, "skeleton for an .amc (default: NN_MM.amc -> NN.asf, nameK.amc -> name.asf)")->check(CLI::ExistingFile);
+  app.add_option("--amc-rate", amc_rate, "AMC frame rate in Hz (AMC files do not store it; CMU records at 120)")
+      ->check(finite_range(act::mocap::kMinClipRateHz, act::mocap::kMaxClipRateHz, "Hz"))->capture_default_str();
+  app.add_option("--csv", csv, "write the 13-joint sequence: time, then x y z per joint in act::Joint order, header row")
+      ->check(act::apps::output_file());
+  app.add_option("--rate", rate, "export at this rate in Hz, anti-aliased (act::mocap::resample); the summary is of the native clip")
+      ->check(finite_range(1, 1000, "Hz"));
+  app.add_option("--frame-data", frame_data, "write one frame for gnuplot (joints, limbs, hip path); see docs/skeleton.md")
+      ->check(act::apps::output_file());
+  app.add_option("--at", at, "time in s of the --frame-data frame (nearest frame)")->check(finite_range(0, 1e6, "s"));
+  ACT_APP_PARSE(app, argc, argv);
 
   act::mocap::LoadOptions opt;
   opt.asf = asf;
   opt.amc_rate_hz = amc_rate;
-  const fs::path path = resolve_clip(clip);
   act::SkeletonSequence<double> seq, out;
-  std::string skeleton;
-  act::mocap::ClipFormat format{};
+  std::string skeleton, format;
+  std::string where;
   try {
-    format = act::mocap::clip_format(path);
-    if (format == act::mocap::ClipFormat::Amc) skeleton = act::mocap::find_asf(path, opt).string();
-    seq = act::mocap::load_clip(path, opt);
+    const act::apps::ClipSource src = act::apps::find_clip(clip);
+    if (src.synthetic) {
+      format = "synthetic " + src.name + " (act/mocap/synthetic.hpp)";
+      where = clip;
+    } else {
+      const act::mocap::ClipFormat f = act::mocap::clip_format(src.file);
+      format = act::mocap::to_string(f);
+      if (f == act::mocap::ClipFormat::Amc) skeleton = act::mocap::find_asf(src.file, opt).string();
+      where = src.file.string();
+    }
+    seq = act::apps::load(src, opt);
     out = rate > 0 ? act::mocap::resample(seq, rate) : seq;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "act_mocap: %s\n", e.what());
@@ -108,11 +132,11 @@ int main(int argc, char** argv) {
   std::string never;
   for (int j = 0; j < act::kJointCount; ++j)
     if (st.never_valid.test(static_cast<std::size_t>(j))) never += std::string(never.empty() ? "" : " ") + std::string(act::kJointNames[static_cast<std::size_t>(j)]);
-  std::printf("clip           %s\n", path.string().c_str());
-  std::printf("format         %s%s%s\n", act::mocap::to_string(format), skeleton.empty() ? "" : ", skeleton ", skeleton.c_str());
+  std::printf("clip           %s\n", where.c_str());
+  std::printf("format         %s%s%s\n", format.c_str(), skeleton.empty() ? "" : ", skeleton ", skeleton.c_str());
   std::printf("frames         %zu\n", st.frames);
   std::printf("rate           %g Hz%s\n", seq.frame_rate_hz,
-              format == act::mocap::ClipFormat::Amc ? " (AMC: --amc-rate, CMU default 120)" : " (1 / BVH Frame Time)");
+              format == "ASF/AMC" ? " (AMC: --amc-rate, CMU default 120)" : format == "BVH" ? " (1 / BVH Frame Time)" : " (MoCap rate)");
   std::printf("duration       %.3f s\n", st.duration_s);
   std::printf("stature        %.3f m (95th percentile of head top above the lower ankle)\n", st.stature_m);
   std::printf("root speed     mean %.2f m/s, max %.2f m/s\n", st.mean_root_speed, st.max_root_speed);

@@ -4,7 +4,7 @@ if(NOT TARGET act::perception)
   return()
 endif()
 add_executable(act_perceive main.cpp)
-target_link_libraries(act_perceive PRIVATE act::core act::perception CLI11::CLI11 act_warnings)
+target_link_libraries(act_perceive PRIVATE act::core act::perception act_apps_common CLI11::CLI11 act_warnings)
 target_include_directories(act_perceive PRIVATE ${PROJECT_SOURCE_DIR}/tests/perception)  # scene.hpp (demo poses)
 
 if(ACT_BUILD_TESTS)

@@ -9,11 +9,16 @@
 //     Writes one CSV row per frame and joint and an annotated video of the rectified left view.
 //   act_perceive demo --out DIR [--frames N]
 //     Renders a synthetic stereo sequence of a walking person (CMU 02_01 when ACT_MOCAP_DIR
-//     is set), its calibration, runs the pipeline with the ground-truth 2D keypoints, and
-//     writes the figures of docs/perception.md (and the Aloe disparity with --aloe DIR).
+//     is set, else act's synthetic walker), its calibration, runs the pipeline with the
+//     ground-truth 2D keypoints, and writes the figures of docs/perception.md (and the Aloe
+//     disparity with --aloe DIR).
+// Every option is checked before any work (act_apps/cli.hpp): a bad value exits 1.
 #include <act/perception/openpose_detector.hpp>
 #include <act/perception/skeleton_pipeline.hpp>
 #include <act/perception/stereo_renderer.hpp>
+
+#include <act_apps/cli.hpp>
+#include <act_apps/output.hpp>
 
 #include <CLI/CLI.hpp>
 #include <opencv2/core/utility.hpp>
@@ -31,10 +36,8 @@
 
 #include "scene.hpp"
 
-#if __has_include(<act/mocap/load.hpp>)
 #include <act/mocap/load.hpp>
-#define ACT_PERCEIVE_HAS_MOCAP 1
-#endif
+#include <act/mocap/synthetic.hpp>
 
 using namespace act;
 using namespace act::perception;
@@ -97,6 +100,10 @@ std::map<int, Transform<double, frame::W, frame::B>> read_poses(const std::strin
     double x, y, z, qw, qx, qy, qz;
     if (!(s >> f >> x >> y >> z >> qw >> qx >> qy >> qz))
       throw ParseError(file, n, "expected frame,x,y,z,qw,qx,qy,qz");
+    const Eigen::Quaterniond q(qw, qx, qy, qz);
+    if (!Eigen::Vector3d(x, y, z).allFinite() || !q.coeffs().allFinite() || !(q.norm() > 1e-6) ||
+        !(Eigen::Vector3d(x, y, z).norm() < 1e6))
+      throw ParseError(file, n, "expected a finite position (within 1000 km) and a non-zero finite quaternion");
     m[f] = drone_pose(Eigen::Vector3d(x, y, z), Eigen::Quaterniond(qw, qx, qy, qz));
   }
   return m;
@@ -108,14 +115,14 @@ int run(const std::string& left, const std::string& right, const std::string& ca
         bool full_frame) {
   if (left.empty() || right.empty() || calib.empty()) {
     std::cerr << "act_perceive: need --left, --right and --calib (see --help)\n";
-    return 2;
+    return 1;
   }
   if (model.empty()) {
     std::cerr << "act_perceive: no OpenPose model given: pass --model pose.onnx, or --model "
                  "pose_iter_440000.caffemodel --config pose_deploy_linevec.prototxt (COCO-18; --layout mpi for "
                  "MPI-15).\n  "
               << OpenPoseDetector::missing_model_text() << "\n";
-    return 2;
+    return 1;
   }
   CalibrationLoadOptions lo;
   lo.translation_to_m = t_scale;
@@ -215,16 +222,15 @@ int demo(const std::string& out_dir, int frames, const std::string& aloe) {
   cv::setNumThreads(1);
   // The pose: CMU 02_01 (walk) when the clips are here, else the constructed one.
   std::vector<SkeletonFrame<double>> poses;
-  std::string source = "constructed walking pose";
-#ifdef ACT_PERCEIVE_HAS_MOCAP
+  std::string source = "act's synthetic walker";
+  SkeletonSequence<double> seq;
   if (const char* dir = std::getenv("ACT_MOCAP_DIR"); dir != nullptr && *dir && fs::exists(fs::path(dir) / "02_01.amc")) {
-    const auto seq = mocap::load_clip(fs::path(dir) / "02_01.amc");
-    for (int i = 0; i < frames; ++i) poses.push_back(seq.frames[std::min(seq.size() - 1, seq.size() / 3 + 5 * std::size_t(i))]);
+    seq = mocap::load_clip(fs::path(dir) / "02_01.amc");
     source = "CMU 02_01 (walk)";
+  } else {
+    seq = mocap::synthetic_clip(mocap::SyntheticMotion::walker);
   }
-#endif
-  if (poses.empty())
-    for (int i = 0; i < frames; ++i) poses.push_back(test::walking_pose(Eigen::Vector3d(0.05 * i, 0, 0)));
+  for (int i = 0; i < frames; ++i) poses.push_back(seq.frames[std::min(seq.size() - 1, seq.size() / 3 + 5 * std::size_t(i))]);
   // A calibrated rig like the paper's; the renderer draws its rectified views.
   StereoCalibration calib;
   calib.K1 = calib.K2 = cv::Matx33d(460, 0, 375.5, 0, 460, 239.5, 0, 0, 1);
@@ -310,26 +316,37 @@ int main(int argc, char** argv) {
   std::string left, right, calib, calib2, model, config, layout = "coco", poses, csv, video;
   double t_scale = 1.0, pitch_deg = 0;
   bool full = false;
-  app.add_option("--left", left, "left video or image sequence (printf pattern, e.g. left_%04d.png)");
-  app.add_option("--right", right, "right video or image sequence");
-  app.add_option("--calib", calib, "OpenCV stereo calibration (YAML/XML: K1 D1 K2 D2 R T image_size)");
-  app.add_option("--calib2", calib2, "second calibration file (extrinsics, when split as stereo_calib writes)");
-  app.add_option("--t-scale", t_scale, "multiply T by this to get metres (1e-3 for mm)");
-  app.add_option("--model", model, "OpenPose network: .onnx, or .caffemodel with --config");
-  app.add_option("--config", config, "Caffe .prototxt of the model");
-  app.add_option("--layout", layout, "model output layout")->check(CLI::IsMember({"coco", "mpi"}));
-  app.add_option("--poses", poses, "drone poses CSV: frame,x,y,z,qw,qx,qy,qz (W, body FLU)");
-  app.add_option("--mount-pitch-deg", pitch_deg, "camera pitch on the body (up positive)");
-  app.add_option("--csv", csv, "output: one row per frame and joint");
-  app.add_option("--video", video, "output: annotated rectified left view (MJPG .avi)");
+  // A video file, or a printf pattern of image files whose directory exists.
+  const CLI::Validator input_sequence(
+      [](std::string& s) -> std::string {
+        std::error_code ec;
+        if (s.find('%') != std::string::npos) {
+          const fs::path dir = fs::path(s).parent_path();
+          return fs::is_directory(dir.empty() ? fs::path(".") : dir, ec) ? std::string() : "directory of '" + s + "' does not exist";
+        }
+        return fs::is_regular_file(s, ec) ? std::string() : "'" + s + "' is not a file (nor a printf pattern such as left_%04d.png)";
+      },
+      "VIDEO|PATTERN", "INPUT_SEQUENCE");
+  app.add_option("--left", left, "left video or image sequence (printf pattern, e.g. left_%04d.png)")->check(input_sequence);
+  app.add_option("--right", right, "right video or image sequence")->check(input_sequence);
+  app.add_option("--calib", calib, "OpenCV stereo calibration (YAML/XML/JSON: K1 D1 K2 D2 R T image_size)")->check(CLI::ExistingFile);
+  app.add_option("--calib2", calib2, "second calibration file (extrinsics, when split as stereo_calib writes)")->check(CLI::ExistingFile);
+  app.add_option("--t-scale", t_scale, "multiply T by this to get metres (1e-3 for mm)")->check(act::apps::finite_range(1e-6, 1e3));
+  app.add_option("--model", model, "OpenPose network: .onnx, or .caffemodel with --config")->check(CLI::ExistingFile);
+  app.add_option("--config", config, "Caffe .prototxt of the model")->check(CLI::ExistingFile);
+  app.add_option("--layout", layout, "model output layout")->check(act::apps::one_of({"coco", "mpi"}));
+  app.add_option("--poses", poses, "drone poses CSV: frame,x,y,z,qw,qx,qy,qz (W, body FLU)")->check(CLI::ExistingFile);
+  app.add_option("--mount-pitch-deg", pitch_deg, "camera pitch on the body (up positive)")->check(act::apps::finite_range(-90, 90, "deg"));
+  app.add_option("--csv", csv, "output: one row per frame and joint")->check(act::apps::output_file());
+  app.add_option("--video", video, "output: annotated rectified left view (MJPG .avi)")->check(act::apps::output_file());
   app.add_flag("--full-frame", full, "full-frame SGBM instead of the keypoint fast path");
   auto* demo_cmd = app.add_subcommand("demo", "render a synthetic stereo sequence and write the docs figures");
   std::string out_dir = "perception_demo", aloe;
   int frames = 3;
-  demo_cmd->add_option("--out", out_dir, "output directory");
-  demo_cmd->add_option("--frames", frames, "frames to render")->check(CLI::Range(1, 500));
-  demo_cmd->add_option("--aloe", aloe, "directory of the Middlebury Aloe pair: also write aloe.png");
-  CLI11_PARSE(app, argc, argv);
+  demo_cmd->add_option("--out", out_dir, "output directory")->check(act::apps::output_dir());
+  demo_cmd->add_option("--frames", frames, "frames to render")->check(act::apps::integer_range(1, 500));
+  demo_cmd->add_option("--aloe", aloe, "directory of the Middlebury Aloe pair: also write aloe.png")->check(CLI::ExistingDirectory);
+  ACT_APP_PARSE(app, argc, argv);
   try {
     if (*demo_cmd) return demo(out_dir, frames, aloe);
     return run(left, right, calib, calib2, t_scale, model, config, layout, poses, csv, video, pitch_deg, full);

@@ -6,13 +6,17 @@
 //           error (mean joint distance) of the raw measurement, the voter and Kalman.
 //
 // Writes CSV / .dat tables and results.md into --out; scripts/refinement_eval.sh runs it
-// and the gnuplot script. See docs/refinement.md.
-#include <act/mocap/clip_sets.hpp>
-#include <act/mocap/load.hpp>
+// and the gnuplot script. See docs/refinement.md. Without --clips and $ACT_MOCAP_DIR it runs on
+// the built-in synthetic subject (slow: the walker, fast: the dancer), a first run that needs
+// no data. Every option is checked before anything is loaded (act_apps/cli.hpp).
 #include <act/mocap/resample.hpp>
 #include <act/refinement.hpp>
 #include <act/refinement/evaluation.hpp>
 #include <act/sim/stereo_noise.hpp>
+
+#include <act_apps/cli.hpp>
+#include <act_apps/clips.hpp>
+#include <act_apps/output.hpp>
 
 #include <CLI/CLI.hpp>
 
@@ -39,23 +43,17 @@ struct Clip {
   std::vector<Frame> measured;  // stereo-like noisy measurement of seq (Fig. 8 protocol)
 };
 
-template <typename Names>
-std::vector<Clip> load_set(const fs::path& dir, const Names& names, double rate, double seconds) {
+std::vector<Clip> load_set(const std::vector<act::apps::ClipSource>& sources, double rate, double seconds) {
   std::vector<Clip> out;
-  for (std::string_view n : names) {
-    const fs::path p = dir / std::string(n);
-    if (!fs::exists(p)) {
-      std::cerr << "warning: missing clip " << p << "\n";
-      continue;
-    }
-    Seq s = act::mocap::resample(act::mocap::load_clip(p), rate);
+  for (const act::apps::ClipSource& c : sources) {
+    Seq s = act::mocap::resample(act::apps::load(c), rate);
     if (seconds > 0) {
       std::size_t keep = 0;
       while (keep < s.size() && s.times[keep] - s.times.front() < seconds) ++keep;
       s.times.resize(keep);
       s.frames.resize(keep);
     }
-    out.push_back({std::string(n.substr(0, n.find('.'))), std::move(s), {}});
+    out.push_back({c.name, std::move(s), {}});
   }
   return out;
 }
@@ -103,6 +101,8 @@ act::sim::StereoCameraPose<double> follow_camera(const Frame& truth, double dist
 }  // namespace
 
 int main(int argc, char** argv) {
+  using act::apps::finite_range;
+  using act::apps::integer_range;
   CLI::App app{"act skeleton refinement evaluation (paper Fig. 3 and Fig. 8 analogue)"};
   std::string clips_dir, out_dir = "refinement_eval";
   double rate = 30, seconds = 0, distance = 4.0;
@@ -112,36 +112,58 @@ int main(int argc, char** argv) {
   double ours_weight = act::PolynomialPredictorParams::recommended().acceleration_weight;
   act::KalmanRefinerParams kalman;
   act::sim::StereoNoiseParams noise;
-  app.add_option("--clips", clips_dir, "CMU clip directory (default: $ACT_MOCAP_DIR)");
-  app.add_option("--out", out_dir, "output directory for tables and raw samples (scripts/refinement_eval.sh copies the tables to docs/)");
-  app.add_option("--rate", rate, "camera rate [Hz]");
-  app.add_option("--seconds", seconds, "use only the first seconds of each clip (0 = all)");
-  app.add_option("--windows", windows, "N values (Fig. 3)")->delimiter(',');
-  app.add_option("--orders", orders, "n values (Fig. 3)")->delimiter(',');
-  app.add_option("--weights", weights, "acceleration weights w [s^3] (Fig. 3)")->delimiter(',');
-  app.add_option("--ours-window", ours_window, "N of the recommended configuration (Fig. 8)");
-  app.add_option("--ours-order", ours_order, "n of the recommended configuration (Fig. 8)");
-  app.add_option("--ours-weight", ours_weight, "w of the recommended configuration (Fig. 8)");
-  app.add_option("--kalman-q", kalman.jerk_psd, "Kalman jerk spectral density [m^2/s^5]");
-  app.add_option("--kalman-sigma", kalman.measurement_sigma, "Kalman measurement sigma [m]");
-  app.add_option("--distance", distance, "camera-to-hip distance [m] (Fig. 8)");
-  app.add_option("--outlier-probability", noise.limb_outlier_probability, "limb gross-outlier probability");
-  app.add_option("--drop-probability", noise.drop_probability, "joint drop probability");
-  CLI11_PARSE(app, argc, argv);
-  if (clips_dir.empty()) {
-    const char* e = std::getenv("ACT_MOCAP_DIR");
-    if (e == nullptr) {
-      std::cerr << "no --clips and ACT_MOCAP_DIR unset\n";
-      return 2;
+  app.add_option("--clips", clips_dir, "CMU clip directory (default: $ACT_MOCAP_DIR; without either: the synthetic walker "
+                                       "and dancer)")->check(CLI::ExistingDirectory);
+  app.add_option("--out", out_dir, "output directory for tables and raw samples (scripts/refinement_eval.sh copies the tables to docs/)")
+      ->check(act::apps::output_dir());
+  app.add_option("--rate", rate, "camera rate [Hz]")->check(finite_range(1, 240, "Hz"));
+  app.add_option("--seconds", seconds, "use only the first seconds of each clip (0 = all)")->check(finite_range(0, 3600, "s"));
+  app.add_option("--windows", windows, "N values (Fig. 3)")->delimiter(',')->check(integer_range(1, 32));
+  app.add_option("--orders", orders, "n values (Fig. 3)")->delimiter(',')->check(integer_range(0, 7));
+  app.add_option("--weights", weights, "acceleration weights w [s^3] (Fig. 3)")->delimiter(',')->check(finite_range(0, 1e6));
+  app.add_option("--ours-window", ours_window, "N of the recommended configuration (Fig. 8)")->check(integer_range(1, 32));
+  app.add_option("--ours-order", ours_order, "n of the recommended configuration (Fig. 8)")->check(integer_range(0, 7));
+  app.add_option("--ours-weight", ours_weight, "w of the recommended configuration (Fig. 8)")->check(finite_range(0, 1e6));
+  app.add_option("--kalman-q", kalman.jerk_psd, "Kalman jerk spectral density [m^2/s^5]")->check(finite_range(1e-9, 1e9));
+  app.add_option("--kalman-sigma", kalman.measurement_sigma, "Kalman measurement sigma [m]")->check(finite_range(1e-6, 10, "m"));
+  app.add_option("--distance", distance, "camera-to-hip distance [m] (Fig. 8)")->check(finite_range(0.5, 100, "m"));
+  app.add_option("--outlier-probability", noise.limb_outlier_probability, "limb gross-outlier probability")->check(finite_range(0, 1));
+  app.add_option("--drop-probability", noise.drop_probability, "joint drop probability")->check(finite_range(0, 1));
+  ACT_APP_PARSE(app, argc, argv);
+  if (!(ours_order < ours_window)) {
+    std::cerr << "act_refine_eval: --ours-order must be smaller than --ours-window\nRun with --help for more information.\n";
+    return 1;
+  }
+  if (clips_dir.empty()) clips_dir = act::apps::mocap_dir().string();
+  std::map<std::string, std::vector<Clip>> sets;
+  try {
+    if (clips_dir.empty()) {
+      std::cerr << "act_refine_eval: no --clips and no ACT_MOCAP_DIR: the synthetic walker (slow) and dancer (fast)\n";
+      sets["slow"] = load_set({act::apps::synthetic_source(act::mocap::SyntheticMotion::walker)}, rate, seconds);
+      sets["fast"] = load_set({act::apps::synthetic_source(act::mocap::SyntheticMotion::dancer)}, rate, seconds);
+    } else {
+      for (const char* set : {"slow", "fast"}) {
+        std::vector<act::apps::ClipSource> found;
+        for (std::string_view n : std::string(set) == "slow" ? std::vector<std::string_view>(act::mocap::kSlowClips.begin(), act::mocap::kSlowClips.end())
+                                                             : std::vector<std::string_view>(act::mocap::kFastClips.begin(), act::mocap::kFastClips.end())) {
+          const fs::path p = fs::path(clips_dir) / std::string(n);
+          if (!fs::exists(p)) {
+            std::cerr << "warning: missing clip " << p << "\n";
+            continue;
+          }
+          found.push_back({p.stem().string(), p, std::nullopt});
+        }
+        if (found.empty()) throw std::runtime_error(std::string("no clip of the ") + set + " set in " + clips_dir);
+        sets[set] = load_set(found, rate, seconds);
+      }
     }
-    clips_dir = e;
+  } catch (const std::exception& e) {
+    std::cerr << "act_refine_eval: " << e.what() << "\n";
+    return 1;
   }
   fs::create_directories(out_dir);
   const fs::path out(out_dir);
 
-  std::map<std::string, std::vector<Clip>> sets;
-  sets["slow"] = load_set(clips_dir, act::mocap::kSlowClips, rate, seconds);
-  sets["fast"] = load_set(clips_dir, act::mocap::kFastClips, rate, seconds);
   const act::sim::StereoCameraModel camera;
   {
     std::uint64_t seed = 1;

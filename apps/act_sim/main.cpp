@@ -436,14 +436,14 @@ int main(int argc, char** argv) {
       ->group(g_vp);
   app.add_option("--replan-held", o.hold_replan, "Re-plan to a held view (gate/degenerate) that follows the subject; "
                                                "false = the literal 'do not move'.")
-      ->capture_default_str()->group(g_vp);
+      ->check(act::apps::boolean())->capture_default_str()->group(g_vp);
   app.add_option("--retreat", o.retreat, "When the segment to the viewpoint is rejected, try one to the current bearing at the "
                                          "same radius (act's addition); false = keep flying, as the paper.")
-      ->capture_default_str()->group(g_vp);
+      ->check(act::apps::boolean())->capture_default_str()->group(g_vp);
   app.add_option("--escape", o.escape, "Look-ahead safety (act's addition): when the plan to be flown comes within "
                                        "r_s + margin of the subject's predicted centre within the horizon, fly an escape "
                                        "segment instead; false = the paper's per-segment check only.")
-      ->capture_default_str()->group(g_vp);
+      ->check(act::apps::boolean())->capture_default_str()->group(g_vp);
   add_choice(app, "--heading", o.heading,
              {{"paper", act::cinematographer::Heading::paper}, {"face-subject", act::cinematographer::Heading::face_subject}},
              "ACT's body yaw: paper (to the viewpoint's yaw over the segment's time) or face-subject (to the subject's bearing "
@@ -502,8 +502,15 @@ int main(int argc, char** argv) {
       if (in_dir.empty()) throw UsageError("--clips: no .amc or .bvh file in " + o.clips_dir);
       for (const auto& c : in_dir) sources.emplace_back(fs::path(o.clips_dir).filename().string(), c);
     }
-    for (const auto& s : o.sets)
-      for (const auto& c : act::apps::clip_set(s)) sources.emplace_back(s, c);
+    for (const auto& s : o.sets) {
+      std::vector<act::apps::ClipSource> in_set;
+      try {
+        in_set = act::apps::clip_set(s);
+      } catch (const std::exception& e) {
+        throw UsageError(std::string("--set: ") + e.what());
+      }
+      for (const auto& c : in_set) sources.emplace_back(s, c);
+    }
     const bool no_clip = sources.empty();
     if (no_clip)
       for (const auto& c : act::apps::clip_set("synthetic")) sources.emplace_back("synthetic", c);

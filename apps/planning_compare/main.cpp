@@ -6,12 +6,15 @@
 
 #include "random_cases.hpp"
 
+#include <act_apps/cli.hpp>
+
 #include <CLI/CLI.hpp>
 #ifdef ACT_PLANNING_COMPARE_DETOUR
 #include <act/optimisation/sphere_detour.hpp>
 #endif
 
 #include <algorithm>
+#include <climits>
 #include <cstdio>
 #include <ctime>
 #include <map>
@@ -42,10 +45,12 @@ int main(int argc, char** argv) {
   long n = 100000;
   unsigned long long seed = 12345;
   int detours = 300;
-  app.add_option("--cases", n, "number of random cases")->check(CLI::PositiveNumber);
-  app.add_option("--seed", seed, "random seed");
-  app.add_option("--detours", detours, "enters_safety_sphere cases given to the NLopt detour (0: none)");
-  CLI11_PARSE(app, argc, argv);
+  // Every case keeps its input and 7 outputs (2.5 kB): 200,000 cases take 0.5 GB.
+  app.add_option("--cases", n, "number of random cases")->check(act::apps::integer_range(1L, 200000L))->capture_default_str();
+  app.add_option("--seed", seed, "random seed")->check(act::apps::integer_range<unsigned long long>(0, ULLONG_MAX))->capture_default_str();
+  app.add_option("--detours", detours, "enters_safety_sphere cases given to the NLopt detour (0: none)")
+      ->check(act::apps::integer_range(0, 100000))->capture_default_str();
+  ACT_APP_PARSE(app, argc, argv);
 
   const std::vector<Config> configs = {
       {"paper 1.2x stretch, rest end (default)", TimingPolicy::paper_stretch, EndCondition::rest, Fallback::none},

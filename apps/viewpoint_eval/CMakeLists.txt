@@ -1,6 +1,6 @@
 find_package(CLI11 CONFIG REQUIRED)
 add_executable(viewpoint_eval main.cpp)
-target_link_libraries(viewpoint_eval PRIVATE act::core CLI11::CLI11 act_warnings)
+target_link_libraries(viewpoint_eval PRIVATE act::core act_apps_common CLI11::CLI11 act_warnings)
 if(TARGET act::optimisation)
   target_link_libraries(viewpoint_eval PRIVATE act::optimisation)
   target_compile_definitions(viewpoint_eval PRIVATE ACT_VIEWPOINT_EVAL_NLOPT=1)

@@ -12,14 +12,18 @@
 // (angle between consecutive camera directions around the subject, and the change of the
 // camera's offset from the subject centre, i.e. the re-positioning speed it demands), the paper's Fig. 11 error (camera line vs the pose's best-view line) and
 // the projected spread relative to the unconstrained PCA view. Writes frames.csv,
-// per-set CDF / histogram files for gnuplot, and summary.md under --out.
-#include <act/mocap/clip_sets.hpp>
-#include <act/mocap/load.hpp>
+// per-set CDF / histogram files for gnuplot, and summary.md under --out. Without --clips and
+// $ACT_MOCAP_DIR it runs on the built-in synthetic walker (slow) and dancer (fast). Every
+// option is checked before anything is loaded (act_apps/cli.hpp).
 #include <act/mocap/resample.hpp>
 #include <act/viewpoint.hpp>
 #ifdef ACT_VIEWPOINT_EVAL_NLOPT
 #include <act/optimisation/view_optimiser.hpp>
 #endif
+
+#include <act_apps/cli.hpp>
+#include <act_apps/clips.hpp>
+#include <act_apps/output.hpp>
 
 #include <CLI/CLI.hpp>
 
@@ -67,17 +71,17 @@ int main(int argc, char** argv) {
   CLI::App app{"Viewpoint selection on the CMU clips: gate rate, viewpoint change, quality"};
   std::string clips_dir, out_dir = "viewpoint_eval_out";
   double rate = 25, weight = 0.25, hfov_deg = 60;
-  app.add_option("--clips", clips_dir, "CMU clip directory (default: $ACT_MOCAP_DIR)");
-  app.add_option("--out", out_dir, "output directory");
-  app.add_option("--rate", rate, "camera rate (Hz)")->check(CLI::PositiveNumber);
-  app.add_option("--weight", weight, "optimiser distance penalty w")->check(CLI::NonNegativeNumber);
-  app.add_option("--hfov", hfov_deg, "camera horizontal field of view (deg) for the projected spread");
-  CLI11_PARSE(app, argc, argv);
-  if (clips_dir.empty() && std::getenv("ACT_MOCAP_DIR") != nullptr) clips_dir = std::getenv("ACT_MOCAP_DIR");
-  if (clips_dir.empty() || !fs::is_directory(clips_dir)) {
-    std::cerr << "viewpoint_eval: no clip directory (--clips or ACT_MOCAP_DIR)\n";
-    return 2;
-  }
+  app.add_option("--clips", clips_dir, "CMU clip directory (default: $ACT_MOCAP_DIR; without either: the synthetic walker "
+                                       "and dancer)")->check(CLI::ExistingDirectory);
+  app.add_option("--out", out_dir, "output directory")->check(act::apps::output_dir());
+  app.add_option("--rate", rate, "camera rate (Hz)")->check(act::apps::finite_range(1, 240, "Hz"));
+  app.add_option("--weight", weight, "optimiser distance penalty w")->check(act::apps::finite_range(0, 100));
+  app.add_option("--hfov", hfov_deg, "camera horizontal field of view (deg) for the projected spread")
+      ->check(act::apps::finite_range(1, 179, "deg"));
+  ACT_APP_PARSE(app, argc, argv);
+  if (clips_dir.empty()) clips_dir = act::apps::mocap_dir().string();
+  const bool synthetic = clips_dir.empty();
+  if (synthetic) std::cerr << "viewpoint_eval: no --clips and no ACT_MOCAP_DIR: the synthetic walker (slow) and dancer (fast)\n";
   fs::create_directories(out_dir);
   const PinholeCamera<double> K = PinholeCamera<double>::from_hfov(1280, 720, hfov_deg / kRad2Deg);
   const std::vector<std::string> strategies = {"nogate", "gate", "gate_front"
@@ -90,14 +94,18 @@ int main(int argc, char** argv) {
   std::map<std::string, std::map<std::string, std::vector<Sample>>> by_set;  // set -> strategy -> samples
   std::map<std::string, std::pair<int, int>> gate_per_clip;                  // clip -> (gated, frames)
   std::vector<std::pair<std::string, std::string>> clip_list;
-  for (auto c : mocap::kSlowClips) clip_list.emplace_back("slow", std::string(c));
-  for (auto c : mocap::kFastClips) clip_list.emplace_back("fast", std::string(c));
+  if (synthetic) {
+    clip_list.emplace_back("slow", "synthetic:walker");
+    clip_list.emplace_back("fast", "synthetic:dancer");
+  } else {
+    for (auto c : mocap::kSlowClips) clip_list.emplace_back("slow", std::string(c));
+    for (auto c : mocap::kFastClips) clip_list.emplace_back("fast", std::string(c));
+  }
 
   for (const auto& [set, clip] : clip_list) {
-    const fs::path file = fs::path(clips_dir) / clip;
     SkeletonSequence<double> seq;
     try {
-      seq = mocap::resample(mocap::load_clip(file), rate);
+      seq = mocap::resample(act::apps::load(act::apps::find_clip(synthetic ? clip : (fs::path(clips_dir) / clip).string(), clips_dir)), rate);
     } catch (const std::exception& e) {
       std::cerr << "skip " << clip << ": " << e.what() << "\n";
       continue;

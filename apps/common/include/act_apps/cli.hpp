@@ -7,6 +7,7 @@
 //   app.add_option("--seed", o.seed)->check(integer_range<std::uint64_t>(0, UINT64_MAX));
 //   add_choice(app, "--timing", o.timing, {{"paper", TimingPolicy::paper_stretch}, ...}, "help");
 //   app.add_option("--set", o.sets)->check(one_of({"slow", "fast"}));
+//   app.add_option("--retreat", o.retreat)->check(boolean());
 // Numbers are read with std::from_chars (locale-free): a leading '+' is accepted, hex and
 // octal are not, and an integer option's text is rewritten to its decimal value, so that what
 // CLI11 converts is what was checked.
@@ -98,6 +99,17 @@ CLI::Validator integer_range(T lo, T hi) {
         return {};
       },
       "INT in " + range, "INTEGER_RANGE");
+}
+
+/// A truth value: true, false, on, off, yes, no, 1 or 0 (CLI11 alone also takes "2" as true).
+inline CLI::Validator boolean() {
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        for (const char* w : {"true", "false", "on", "off", "yes", "no", "1", "0"})
+          if (s == w) return {};
+        return "'" + s + "' is not true or false (also on/off, yes/no, 1/0)";
+      },
+      "BOOLEAN", "BOOLEAN");
 }
 
 /// The joined names of a choice list ("a, b or c").

@@ -1,0 +1,192 @@
+# Every option of every app, given a bad value: the app must exit 1, name the option in its
+# message and write nothing (issue 13: apps validate everything before they start). Each case
+# is "app|option named in the message|arguments...", '|'-separated. An app whose binary was not
+# built (APPS lacks it) is skipped with its cases; the data-dependent defaults are off
+# (ACT_MOCAP_DIR unset), so nothing here needs the CMU clips.
+#   cmake "-DAPPS=act_sim=/path/act_sim|act_mocap=..." -DWORK=dir -P bad_options.cmake
+cmake_minimum_required(VERSION 3.25)
+string(REPLACE "|" ";" APPS "${APPS}")
+unset(ENV{ACT_MOCAP_DIR})
+file(REMOVE_RECURSE ${WORK})
+file(MAKE_DIRECTORY ${WORK})
+set(OUT ${WORK}/out)        # given as --out to every run: must never be created
+set(NODIR ${WORK}/no/such)  # a directory that does not exist
+file(WRITE ${WORK}/file.txt "not a directory\n")
+set(cases
+  # act_sim: the inputs issue 13 lists, then every other option
+  "act_sim|--lag|--lag|nan"
+  "act_sim|--duration|--duration|-1"
+  "act_sim|--duration|--duration|nan"
+  "act_sim|--fov|--fov|nan"
+  "act_sim|--fov|--fov|0"
+  "act_sim|--fov|--fov|200"
+  "act_sim|--drop-frames|--drop-frames|1.5"
+  "act_sim|--drop-joints|--drop-joints|nan"
+  "act_sim|--stereo-mount-pitch|--stereo-mount-pitch|nan"
+  "act_sim|--seed|--seed|-1"
+  "act_sim|--refiner|--refiner|foo"
+  "act_sim|--timing|--timing|foo"
+  "act_sim|--fallback|--fallback|foo"
+  "act_sim|--side|--side|foo"
+  "act_sim|--voter-mode|--voter-mode|foo"
+  "act_sim|--end|--end|foo"
+  "act_sim|--end|--end|brake"
+  "act_sim|--rate|--rate|1e6"
+  "act_sim|--start-height|--start-height|-5"
+  "act_sim|--video-width|--video|--video-width|0"
+  "act_sim|--clip|--clip|${NODIR}/x.amc"
+  "act_sim|--clip|--clip|synthetic:runner"
+  "act_sim|--clips|--clips|${NODIR}"
+  "act_sim|--clips|--clips|${WORK}"
+  "act_sim|--set|--set|slowish"
+  "act_sim|--set|--set|slow"
+  "act_sim|--systems|--systems|act,foo"
+  "act_sim|--systems|--systems|act,act"
+  "act_sim|--out|--out|${WORK}/file.txt/x"
+  "act_sim|--video|--video=maybe"
+  "act_sim|--no-plots|--no-plots=maybe"
+  "act_sim|--quiet|--quiet=maybe"
+  "act_sim|--gimbal-pan|--gimbal-pan=maybe"
+  "act_sim|--replan-from-reference|--replan-from-reference=maybe"
+  "act_sim|--start-distance|--start-distance|0"
+  "act_sim|--start-distance|--start-distance|0.5|--start-height|0"
+  "act_sim|--start-bearing|--start-bearing|inf"
+  "act_sim|--substeps|--substeps|0"
+  "act_sim|--substeps|--substeps|2.5"
+  "act_sim|--perception|--perception|lidar"
+  "act_sim|--stereo-pixel-sigma|--stereo-pixel-sigma|-1"
+  "act_sim|--stereo-disparity-sigma|--stereo-disparity-sigma|nan"
+  "act_sim|--stereo-outliers|--stereo-outliers|2"
+  "act_sim|--stereo-drop|--stereo-drop|-0.1"
+  "act_sim|--poison-joints|--poison-joints|1.01"
+  "act_sim|--seed|--seed|1e3"
+  "act_sim|--window|--window|0"
+  "act_sim|--window|-N|40"
+  "act_sim|--order|--order|-1"
+  "act_sim|--order|--order|15"
+  "act_sim|--order|--order|6|--window|5"
+  "act_sim|--weight|--weight|-1"
+  "act_sim|--voter-threshold|--voter-threshold|0"
+  "act_sim|--r0|--r0|nan"
+  "act_sim|--r0|--r0|1"
+  "act_sim|--k|--k|-0.1"
+  "act_sim|--gate|--gate|0.5"
+  "act_sim|--pitch-min|--pitch-min|-95"
+  "act_sim|--pitch-max|--pitch-max|45"
+  "act_sim|--pitch-min|--pitch-min|10|--pitch-max|0"
+  "act_sim|--min-height|--min-height|-1"
+  "act_sim|--replan-held|--replan-held|maybe"
+  "act_sim|--retreat|--retreat|maybe"
+  "act_sim|--escape|--escape|2"
+  "act_sim|--heading|--heading|north"
+  "act_sim|--heading|--heading|face-subject|--timing|minimal"
+  "act_sim|--escape-horizon|--escape-horizon|0"
+  "act_sim|--escape-margin|--escape-margin|-1"
+  "act_sim|--vmax|--vmax|0"
+  "act_sim|--amax|--amax|inf"
+  "act_sim|--max-yaw-rate|--max-yaw-rate|0"
+  "act_sim|--stretch|--stretch|1"
+  "act_sim|--retries|--retries|-1"
+  "act_sim|--safety-radius|--safety-radius|-2"
+  "act_sim|--yaw-timing|--yaw-timing|sometimes"
+  "act_sim|--yaw-timing|--yaw-timing|own|--end|natural"
+  # act_mocap
+  "act_mocap|--clip|${NODIR}/x.bvh"
+  "act_mocap|--clip|--clip|synthetic:"
+  "act_mocap|--asf|--asf|${NODIR}/x.asf"
+  "act_mocap|--amc-rate|--amc-rate|0"
+  "act_mocap|--amc-rate|--amc-rate|1e6"
+  "act_mocap|--csv|--csv|${NODIR}/x.csv"
+  "act_mocap|--csv|--csv|${WORK}"
+  "act_mocap|--rate|--rate|nan"
+  "act_mocap|--frame-data|--frame-data|${NODIR}/x.dat"
+  "act_mocap|--at|--at|-1"
+  # act_refine_eval
+  "act_refine_eval|--clips|--clips|${NODIR}"
+  "act_refine_eval|--out|--out|${WORK}/file.txt/x"
+  "act_refine_eval|--rate|--rate|0"
+  "act_refine_eval|--seconds|--seconds|nan"
+  "act_refine_eval|--windows|--windows|5,x"
+  "act_refine_eval|--orders|--orders|1,9"
+  "act_refine_eval|--weights|--weights|1,-1"
+  "act_refine_eval|--ours-window|--ours-window|99"
+  "act_refine_eval|--ours-order|--ours-order|-3"
+  "act_refine_eval|--ours-order|--ours-order|7|--ours-window|5"
+  "act_refine_eval|--ours-weight|--ours-weight|inf"
+  "act_refine_eval|--kalman-q|--kalman-q|0"
+  "act_refine_eval|--kalman-sigma|--kalman-sigma|nan"
+  "act_refine_eval|--distance|--distance|0"
+  "act_refine_eval|--outlier-probability|--outlier-probability|2"
+  "act_refine_eval|--drop-probability|--drop-probability|-1"
+  # viewpoint_eval
+  "viewpoint_eval|--clips|--clips|${NODIR}"
+  "viewpoint_eval|--out|--out|${WORK}/file.txt/x"
+  "viewpoint_eval|--rate|--rate|1e6"
+  "viewpoint_eval|--weight|--weight|-1"
+  "viewpoint_eval|--hfov|--hfov|180"
+  # planning_compare
+  "planning_compare|--cases|--cases|0"
+  "planning_compare|--cases|--cases|1e9"
+  "planning_compare|--seed|--seed|-1"
+  "planning_compare|--detours|--detours|-1"
+  # act_perceive
+  "act_perceive|--left|--left|${NODIR}/left.avi"
+  "act_perceive|--right|--right|${NODIR}/right_%03d.png"
+  "act_perceive|--calib|--calib|${NODIR}/rig.yml"
+  "act_perceive|--calib2|--calib2|${NODIR}/rig2.yml"
+  "act_perceive|--t-scale|--t-scale|0"
+  "act_perceive|--model|--model|${NODIR}/pose.onnx"
+  "act_perceive|--config|--config|${NODIR}/pose.prototxt"
+  "act_perceive|--layout|--layout|body25"
+  "act_perceive|--poses|--poses|${NODIR}/poses.csv"
+  "act_perceive|--mount-pitch-deg|--mount-pitch-deg|nan"
+  "act_perceive|--csv|--csv|${NODIR}/out.csv"
+  "act_perceive|--video|--video|${NODIR}/out.avi"
+  "act_perceive|--full-frame|--full-frame=maybe"
+  "act_perceive|--out|demo|--out|${WORK}/file.txt/x"
+  "act_perceive|--frames|demo|--frames|0"
+  "act_perceive|--aloe|demo|--aloe|${NODIR}"
+)
+set(failed 0)
+set(ran 0)
+foreach(c IN LISTS cases)
+  string(REPLACE "|" ";" parts "${c}")
+  list(POP_FRONT parts app option)
+  set(exe "")
+  foreach(a IN LISTS APPS)
+    if(a MATCHES "^${app}=(.*)$")
+      set(exe "${CMAKE_MATCH_1}")
+    endif()
+  endforeach()
+  if(NOT exe)
+    continue()
+  endif()
+  # Apps with an output directory get --out (act_perceive's is the demo's).
+  set(args ${parts})
+  if(app MATCHES "^(act_sim|act_refine_eval|viewpoint_eval)$" AND NOT "--out" IN_LIST args)
+    list(APPEND args --out ${OUT})
+  endif()
+  execute_process(COMMAND ${exe} ${args} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 60)
+  math(EXPR ran "${ran} + 1")
+  string(FIND "${err}${out}" "${option}" pos)
+  set(why "")
+  if(NOT rc EQUAL 1)
+    set(why "exit code ${rc}, expected 1")
+  elseif(pos EQUAL -1)
+    set(why "the message does not name ${option}")
+  elseif(EXISTS ${OUT})
+    set(why "it created ${OUT}")
+  endif()
+  string(REGEX REPLACE "\n.*" "" first "${err}")
+  if(why)
+    math(EXPR failed "${failed} + 1")
+    message("FAIL ${app} ${parts}: ${why}\n  stderr: ${err}\n  stdout: ${out}")
+  else()
+    message("ok   ${app} ${parts}: ${first}")
+  endif()
+  file(REMOVE_RECURSE ${OUT})
+endforeach()
+message("${ran} bad values tried, ${failed} not rejected as they should be")
+if(failed GREATER 0 OR ran EQUAL 0)
+  message(FATAL_ERROR "apps accept bad values (above)")
+endif()
