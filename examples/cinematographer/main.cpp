@@ -2,10 +2,13 @@
 // measured 3D skeleton (W = ENU, per-joint validity) and the state of the trajectory being
 // flown to the Cinematographer, fly the segment it returns (or keep the current one), and
 // point the gimbal. Here the "perception" is a CMU clip: ACT_MOCAP_DIR/35_17.amc, a runner
-// coming straight at the drone, the case where act's look-ahead escape keeps the 2 m sphere.
+// coming straight at the drone, the case where act's look-ahead escape keeps the 2 m sphere;
+// without the clips, act's built-in synthetic walker (act/mocap/synthetic.hpp), followed
+// from behind along its S curve.
 #include <act/cinematographer/cinematographer.hpp>
 #include <act/mocap/load.hpp>
 #include <act/mocap/resample.hpp>
+#include <act/mocap/synthetic.hpp>
 
 #include <cstdio>
 #include <cstdlib>
@@ -15,11 +18,11 @@ namespace cin = act::cinematographer;
 
 int main() {
   const char* dir = std::getenv("ACT_MOCAP_DIR");
-  if (dir == nullptr || !std::filesystem::exists(std::filesystem::path(dir) / "35_17.amc")) {
-    std::printf("set ACT_MOCAP_DIR to the CMU clips (35_17.amc)\n");
-    return 77;  // skipped
-  }
-  const auto clip = act::mocap::resample(act::mocap::load_clip(std::filesystem::path(dir) / "35_17.amc"), 25.0);
+  const bool cmu = dir != nullptr && std::filesystem::exists(std::filesystem::path(dir) / "35_17.amc");
+  std::printf("subject: %s\n", cmu ? "CMU 35_17 (a runner)" : "act's synthetic walker (no ACT_MOCAP_DIR with 35_17.amc)");
+  const auto clip = act::mocap::resample(cmu ? act::mocap::load_clip(std::filesystem::path(dir) / "35_17.amc")
+                                             : act::mocap::synthetic_clip(act::mocap::SyntheticMotion::walker),
+                                         25.0);
 
   cin::CinematographerParams<double> params;  // the paper's values; act's retreat and escape on
   cin::Cinematographer<double> cine(params);  // validates once; update() never throws or allocates
@@ -51,7 +54,7 @@ int main() {
                 std::string(cin::to_string(out.status)).c_str(), act::planning::to_string(out.plan_status),
                 out.predicted_clearance, (drone.position - centre).norm(), out.gimbal_pitch * 180 / act::frames::pi<double>());
   }
-  std::printf("closest approach to the runner's centre: %.2f m (safety radius %.1f m)\n", closest,
+  std::printf("closest approach to the subject's centre: %.2f m (safety radius %.1f m)\n", closest,
               params.planning.safety_radius);
   return closest >= params.planning.safety_radius ? 0 : 1;
 }
