@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package act needs to build, test, benchmark and plot.
 # Used by the README and by .ci/run alike: this is the one dependency list.
+#   scripts/install-deps.sh           what the build, the tests and the apps need
+#   scripts/install-deps.sh --fuzz    also clang and its libFuzzer runtime (the fuzz preset, docs/fuzzing.md)
 set -euo pipefail
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
@@ -15,6 +17,9 @@ PKGS=(
   gnuplot-nox              # plots in docs/
   python3 python3-numpy python3-onnx   # perception test: builds a tiny OpenPose-layout ONNX model
 )
+if [ "${1:-}" = "--fuzz" ]; then
+  PKGS+=(clang libclang-rt-14-dev)     # fuzz/: libFuzzer with ASan + UBSan
+fi
 missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
