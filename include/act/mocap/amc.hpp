@@ -8,6 +8,8 @@
 // starts where its parent ends (root children start at the root position) and ends
 // at start + G_b * direction_b * length_b. The result is in the capture frame (y up)
 // and file units; the 13-joint map converts with CMU's unit rule and cmu_to_world.
+// Hostile files: frame numbers, frame and value counts and translations are checked against
+// MocapLimits (act/mocap/limits.hpp) before they are used.
 #pragma once
 
 #include <act/core/error.hpp>

@@ -5,6 +5,8 @@
 // Lengths stay in the file's units here; metres_per_unit() gives CMU's own
 // conversion (mocap.cs.cmu.edu/faqs.php: "multiplied by (1.0/0.45)*2.54/100.0",
 // 0.45 being the ASF ":units length" and 2.54/100 inches to metres). See docs/skeleton.md.
+// Hostile files: one of each section, a cycle-safe parent-first order, every constant finite
+// and within MocapLimits (act/mocap/limits.hpp); errors name file and line.
 #pragma once
 
 #include <act/core/error.hpp>

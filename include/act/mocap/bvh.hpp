@@ -14,6 +14,9 @@
 // rotation channels in the order listed (first listed outermost: "Zrotation Xrotation
 // Yrotation" -> Rz * Rx * Ry, column vectors); position channels add to OFFSET; a joint
 // sits at parent + R_parent * (OFFSET + translation). Any channel order is accepted.
+// Hostile files: the hierarchy is parsed iteratively (depth, joint and frame counts bounded by
+// MocapLimits, act/mocap/limits.hpp); nothing is allocated for what 'Frames:' announces
+// beyond what the text can hold.
 #pragma once
 
 #include <act/core/error.hpp>

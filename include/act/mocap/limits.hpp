@@ -6,7 +6,7 @@
 // silently absurd skeleton (issue 13). Every bound is checked where the value is read, so
 // the error points at its line; memory grows with what has been read, never with what a
 // header announces. The defaults are far above any real clip (docs/skeleton.md, "Resource
-// limits"): the largest shared CMU file is 2.9 MB, the deepest skeleton 15 joints, the
+// limits"): the largest shared CMU file is 2.9 MB, the deepest skeleton 10 joints, the
 // longest clip 3261 frames.
 #pragma once
 
@@ -22,7 +22,7 @@ namespace act::mocap {
 
 struct MocapLimits {
   std::size_t max_file_bytes = kMaxTextFileBytes;  ///< 256 MiB per file
-  std::size_t max_joints = 1000;                   ///< ASF bones, BVH joints (CMU: 31, BVH template: 43)
+  std::size_t max_joints = 1000;                   ///< ASF bones, BVH joints (CMU: 30 bones, BVH template: 43 joints)
   std::size_t max_depth = 200;                     ///< BVH nesting (joints from the root to a leaf, the root counts 1)
   std::size_t max_frames = 1000000;                ///< frames of one clip (2.3 h at 120 Hz)
   std::size_t max_values = std::size_t{32} << 20;  ///< frames x values per frame (256 MiB of doubles)
