@@ -9,12 +9,15 @@
 // Transforms are tagged with their frames, Transform<S, To, From>, so that composing
 // T_WB * T_BC compiles and T_BC * T_WB does not.
 //
-// Calibration files are the YAML/XML that OpenCV's stereo calibration writes
-// (cv::FileStorage; samples/cpp/stereo_calib.cpp: intrinsics M1 D1 M2 D2, extrinsics R T).
+// Calibration files are the YAML/XML/JSON that OpenCV's stereo calibration writes
+// (cv::FileStorage; samples/cpp/stereo_calib.cpp: intrinsics M1 D1 M2 D2, extrinsics R T),
+// read by act's own reader (calibration_file.hpp: OpenCV's parsers hang on hostile text).
 #pragma once
 
 #include <act/core/error.hpp>
 #include <act/core/frames.hpp>
+#include <act/core/text_file.hpp>
+#include <act/perception/calibration_file.hpp>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -23,8 +26,10 @@
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
+#include <cstddef>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace act::perception {
@@ -112,110 +117,186 @@ struct CalibrationLoadOptions {
   double translation_to_m = 1.0;
   /// Used when the file has no image size (OpenCV's stereo_calib sample writes none).
   cv::Size default_image_size{0, 0};
+  /// Largest calibration file read (a real one is a few kB).
+  std::size_t max_file_bytes = std::size_t{1} << 20;
 };
+
+/// Bounds a calibration must keep (docs/perception.md): image sides, focal lengths,
+/// distortion coefficients, the baseline and how far R may be from a rotation.
+inline constexpr int kMaxCalibrationImageSide = 16384;     ///< px
+inline constexpr double kMaxFocalLengthPx = 1e6;
+inline constexpr double kMaxDistortionCoefficient = 1e4;
+inline constexpr double kMinBaselineM = 0.01, kMaxBaselineM = 2.0;
+inline constexpr double kRotationTolerance = 1e-3;         ///< max |R^T R - I| entry, |det R - 1|
 
 namespace detail {
 
-inline cv::Mat read_matrix(const cv::FileStorage& fs, const std::string& file, const char* const* names, int rows,
-                           int cols, bool required) {
-  for (const char* const* n = names; *n != nullptr; ++n) {
-    const cv::FileNode node = fs[*n];
-    if (node.empty()) continue;
-    cv::Mat m;
-    try {
-      node >> m;
-    } catch (const cv::Exception&) {
-      throw ParseError(file, 0, std::string("field ") + *n + " is not an OpenCV matrix");
-    }
-    if (m.empty()) throw ParseError(file, 0, std::string("field ") + *n + " is not an OpenCV matrix");
-    m.convertTo(m, CV_64F);
-    const bool ok = cols < 0 ? (m.total() == 4 || m.total() == 5 || m.total() == 8 || m.total() == 12 ||
-                                m.total() == 14) && (m.rows == 1 || m.cols == 1)
-                             : (m.rows * m.cols == rows * cols);
-    if (!ok) throw ParseError(file, 0, std::string("field ") + *n + " has the wrong size (" + std::to_string(m.rows) +
-                                           "x" + std::to_string(m.cols) + ")");
-    if (cv::countNonZero(m != m) > 0) throw ParseError(file, 0, std::string("field ") + *n + " holds NaN");
-    return cols < 0 ? m.reshape(1, 1) : m.reshape(1, rows);
+/// One text read by read_calibration_entries and where its errors point.
+struct CalibrationText {
+  const std::string& source;
+  const CalibrationEntries& entries;
+  [[noreturn]] void fail(const std::string& key, const std::string& message) const {
+    const auto it = entries.find(key);
+    throw ParseError(source, it == entries.end() ? 0 : it->second.line, message);
   }
-  if (required) {
-    std::string all;
-    for (const char* const* n = names; *n != nullptr; ++n) all += (all.empty() ? "" : " or ") + std::string(*n);
-    throw ParseError(file, 0, "missing field " + all);
+};
+
+/// A number entry in [lo, hi], else ParseError at its line.
+inline double calibration_number(const CalibrationText& t, const CalibrationValue& v, const std::string& key, std::size_t index,
+                                 double lo, double hi) {
+  if ((v.kind != CalibrationValue::Kind::number && v.kind != CalibrationValue::Kind::numbers) || index >= v.numbers.size())
+    t.fail(key, "field " + key + " must be a number");
+  const double x = v.numbers[index];
+  if (!(x >= lo && x <= hi))
+    t.fail(key, "field " + key + " is out of bounds (" + std::to_string(static_cast<long>(lo)) + " to " +
+                    std::to_string(static_cast<long>(hi)) + ")");
+  return x;
+}
+
+/// The first of `names` present, as a rows x cols matrix (cols < 0: a distortion vector of
+/// 4, 5, 8, 12 or 14), checked finite; empty when none is present.
+inline cv::Mat read_matrix(const CalibrationText& t, const char* const* names, int rows, int cols) {
+  for (const char* const* n = names; *n != nullptr; ++n) {
+    const auto it = t.entries.find(*n);
+    if (it == t.entries.end()) continue;
+    const CalibrationValue& v = it->second;
+    if (v.kind != CalibrationValue::Kind::matrix) t.fail(*n, std::string("field ") + *n + " is not an OpenCV matrix");
+    cv::Mat m(v.rows, v.cols, CV_64F);
+    for (int r = 0; r < v.rows; ++r)
+      for (int c = 0; c < v.cols; ++c) m.at<double>(r, c) = v.numbers[static_cast<std::size_t>(r * v.cols + c)];
+    const std::size_t total = m.total();
+    const bool ok = cols < 0 ? (total == 4 || total == 5 || total == 8 || total == 12 || total == 14) && (m.rows == 1 || m.cols == 1)
+                             : (m.rows * m.cols == rows * cols);
+    if (!ok) t.fail(*n, std::string("field ") + *n + " has the wrong size (" + std::to_string(m.rows) + "x" + std::to_string(m.cols) + ")");
+    if (!cv::checkRange(m)) t.fail(*n, std::string("field ") + *n + " holds NaN or infinity");
+    return cols < 0 ? m.reshape(1, 1) : m.reshape(1, rows);
   }
   return {};
 }
 
-}  // namespace detail
-
-/// Reads a stereo calibration from one FileStorage file (YAML, XML or JSON) holding
-/// K1|M1|cameraMatrix1, D1|distCoeffs1, K2|M2|cameraMatrix2, D2|distCoeffs2, R, T and
-/// optionally image_size ([w, h]) or image_width + image_height. Pass a second file when
-/// intrinsics and extrinsics are split as stereo_calib writes them. Throws act::ParseError
-/// naming the file and field.
-inline StereoCalibration load_stereo_calibration(const std::string& file, const std::string& second_file = "",
-                                                 const CalibrationLoadOptions& opt = {}) {
-  if (!(opt.translation_to_m > 0) || !std::isfinite(opt.translation_to_m))
-    throw InvalidParameter("translation_to_m", "must be positive");
+/// What has been read so far of a calibration that may come in two files.
+struct CalibrationParts {
   StereoCalibration c;
+  bool got[6] = {false, false, false, false, false, false};  // K1 D1 K2 D2 R T
   bool have_size = false;
+  std::size_t line[6] = {0, 0, 0, 0, 0, 0};  // where each came from
+  std::size_t size_line = 0;
+};
+
+inline void read_calibration_text(const CalibrationText& t, const CalibrationLoadOptions& opt, CalibrationParts& p) {
   static const char* kK1[] = {"K1", "M1", "cameraMatrix1", nullptr};
   static const char* kK2[] = {"K2", "M2", "cameraMatrix2", nullptr};
   static const char* kD1[] = {"D1", "distCoeffs1", nullptr};
   static const char* kD2[] = {"D2", "distCoeffs2", nullptr};
   static const char* kR[] = {"R", nullptr};
   static const char* kT[] = {"T", nullptr};
-  bool got[6] = {false, false, false, false, false, false};
-  const std::string files[2] = {file, second_file};
-  for (const std::string& f : files) {
-    if (f.empty()) continue;
-    cv::FileStorage fs;
-    try {
-      if (!fs.open(f, cv::FileStorage::READ)) throw ParseError(f, 0, "cannot open calibration file");
-    } catch (const cv::Exception& e) {
-      throw ParseError(f, 0, std::string("not a readable OpenCV FileStorage file (") + e.err + ")");
-    }
-    const char* const* lists[6] = {kK1, kD1, kK2, kD2, kR, kT};
-    for (int i = 0; i < 6; ++i) {
-      if (got[i]) continue;
-      const cv::Mat m = detail::read_matrix(fs, f, lists[i], 3, (i == 1 || i == 3) ? -1 : (i == 5 ? 1 : 3), false);
-      if (m.empty()) continue;
-      got[i] = true;
-      switch (i) {
-        case 0: c.K1 = cv::Matx33d(m.ptr<double>()); break;
-        case 1: c.D1 = m.clone(); break;
-        case 2: c.K2 = cv::Matx33d(m.ptr<double>()); break;
-        case 3: c.D2 = m.clone(); break;
-        case 4: c.R = cv::Matx33d(m.ptr<double>()); break;
-        default: c.T = cv::Vec3d(m.ptr<double>()) * opt.translation_to_m; break;
+  const char* const* lists[6] = {kK1, kD1, kK2, kD2, kR, kT};
+  for (int i = 0; i < 6; ++i) {
+    if (p.got[i]) continue;
+    const cv::Mat m = read_matrix(t, lists[i], 3, (i == 1 || i == 3) ? -1 : (i == 5 ? 1 : 3));
+    if (m.empty()) continue;
+    p.got[i] = true;
+    for (const char* const* n = lists[i]; *n != nullptr; ++n)
+      if (const auto it = t.entries.find(*n); it != t.entries.end()) {
+        p.line[i] = it->second.line;
+        break;
       }
-    }
-    if (!have_size) {
-      const cv::FileNode s = fs["image_size"].empty() ? fs["imageSize"] : fs["image_size"];
-      if (!s.empty()) {
-        if (!s.isSeq() || s.size() != 2) throw ParseError(f, 0, "field image_size must be [width, height]");
-        c.image_size = cv::Size(static_cast<int>(s[0]), static_cast<int>(s[1]));
-        have_size = true;
-      } else if (!fs["image_width"].empty() && !fs["image_height"].empty()) {
-        c.image_size = cv::Size(static_cast<int>(fs["image_width"]), static_cast<int>(fs["image_height"]));
-        have_size = true;
-      }
+    switch (i) {
+      case 0: p.c.K1 = cv::Matx33d(m.ptr<double>()); break;
+      case 1: p.c.D1 = m.clone(); break;
+      case 2: p.c.K2 = cv::Matx33d(m.ptr<double>()); break;
+      case 3: p.c.D2 = m.clone(); break;
+      case 4: p.c.R = cv::Matx33d(m.ptr<double>()); break;
+      default: p.c.T = cv::Vec3d(m.ptr<double>()) * opt.translation_to_m; break;
     }
   }
+  if (!p.have_size) {
+    const double side = kMaxCalibrationImageSide;
+    const std::string key = t.entries.count("image_size") ? "image_size" : "imageSize";
+    if (const auto it = t.entries.find(key); it != t.entries.end()) {
+      if (it->second.kind != CalibrationValue::Kind::numbers || it->second.numbers.size() != 2)
+        t.fail(key, "field " + key + " must be [width, height]");
+      p.c.image_size = cv::Size(static_cast<int>(calibration_number(t, it->second, key, 0, 1, side)),
+                                static_cast<int>(calibration_number(t, it->second, key, 1, 1, side)));
+      p.have_size = true;
+      p.size_line = it->second.line;
+    } else if (t.entries.count("image_width") && t.entries.count("image_height")) {
+      p.c.image_size = cv::Size(static_cast<int>(calibration_number(t, t.entries.at("image_width"), "image_width", 0, 1, side)),
+                                static_cast<int>(calibration_number(t, t.entries.at("image_height"), "image_height", 0, 1, side)));
+      p.have_size = true;
+      p.size_line = t.entries.at("image_width").line;
+    }
+  }
+}
+
+inline StereoCalibration finish_calibration(const CalibrationText& t, const CalibrationLoadOptions& opt, CalibrationParts& p) {
+  auto fail = [&](std::size_t line, const std::string& message) { throw ParseError(t.source, line, message); };
   const char* names[6] = {"K1 (or M1)", "D1", "K2 (or M2)", "D2", "R", "T"};
   for (int i = 0; i < 6; ++i)
-    if (!got[i]) throw ParseError(second_file.empty() ? file : file + " + " + second_file, 0,
-                                  std::string("missing field ") + names[i]);
-  if (!have_size) c.image_size = opt.default_image_size;
-  if (c.image_size.width <= 0 || c.image_size.height <= 0)
-    throw ParseError(file, 0, "missing or non-positive image_size (give [width, height] or default_image_size)");
+    if (!p.got[i]) fail(0, std::string("missing field ") + names[i]);
+  StereoCalibration& c = p.c;
+  if (!p.have_size) c.image_size = opt.default_image_size;
+  if (c.image_size.width <= 0 || c.image_size.height <= 0 || c.image_size.width > kMaxCalibrationImageSide ||
+      c.image_size.height > kMaxCalibrationImageSide)
+    fail(p.size_line, "missing or out-of-bounds image_size (1 to " + std::to_string(kMaxCalibrationImageSide) +
+                          " px a side; give [width, height] or default_image_size)");
   const double b = cv::norm(c.T);
-  if (!(b > 0.01 && b < 2.0))
-    throw ParseError(file, 0, "field T: baseline " + std::to_string(b) +
-                                  " is not a plausible number of metres (0.01 to 2); set translation_to_m "
-                                  "(1e-3 for millimetres)");
-  for (const cv::Matx33d* K : {&c.K1, &c.K2})
-    if (!((*K)(0, 0) > 0 && (*K)(1, 1) > 0)) throw ParseError(file, 0, "camera matrix with non-positive focal length");
+  if (!(b > kMinBaselineM && b < kMaxBaselineM))
+    fail(p.line[5], "field T: baseline " + std::to_string(b) +
+                        " is not a plausible number of metres (0.01 to 2); set translation_to_m (1e-3 for millimetres)");
+  for (int i : {0, 2}) {
+    const cv::Matx33d& k = i == 0 ? c.K1 : c.K2;
+    const std::string key = i == 0 ? "K1" : "K2";
+    if (!(k(0, 0) > 0 && k(1, 1) > 0)) fail(p.line[i], "camera matrix " + key + " with non-positive focal length");
+    if (!(k(0, 0) <= kMaxFocalLengthPx && k(1, 1) <= kMaxFocalLengthPx)) fail(p.line[i], "camera matrix " + key + ": focal length over 1e6 px");
+    if (k(1, 0) != 0 || k(2, 0) != 0 || k(2, 1) != 0 || k(2, 2) != 1)
+      fail(p.line[i], "camera matrix " + key + " must be [fx s cx; 0 fy cy; 0 0 1]");
+  }
+  for (int i : {1, 3})
+    if (!(cv::norm(i == 1 ? c.D1 : c.D2, cv::NORM_INF) <= kMaxDistortionCoefficient))
+      fail(p.line[i], std::string("field ") + (i == 1 ? "D1" : "D2") + ": a distortion coefficient over 1e4");
+  const cv::Matx33d e = c.R.t() * c.R - cv::Matx33d::eye();
+  if (!(cv::norm(e, cv::NORM_INF) <= kRotationTolerance && std::abs(cv::determinant(c.R) - 1) <= kRotationTolerance))
+    fail(p.line[4], "field R is not a rotation (R^T R = I, det R = 1, to 1e-3)");
   return c;
+}
+
+}  // namespace detail
+
+/// Parses a stereo calibration held in memory: one OpenCV FileStorage text (YAML, XML or
+/// JSON) holding K1|M1|cameraMatrix1, D1|distCoeffs1, K2|M2|cameraMatrix2, D2|distCoeffs2, R, T
+/// and optionally image_size ([w, h]) or image_width + image_height. `source` names it in
+/// errors. Throws act::ParseError naming the source and, where it can be found, the line of
+/// the field; every value is checked finite and within the bounds above.
+inline StereoCalibration parse_stereo_calibration(const std::string& text, const std::string& source,
+                                                  const CalibrationLoadOptions& opt = {}) {
+  if (!(opt.translation_to_m > 0) || !std::isfinite(opt.translation_to_m))
+    throw InvalidParameter("translation_to_m", "must be positive");
+  const CalibrationEntries entries = read_calibration_entries(text, source);
+  const detail::CalibrationText t{source, entries};
+  detail::CalibrationParts p;
+  detail::read_calibration_text(t, opt, p);
+  return detail::finish_calibration(t, opt, p);
+}
+
+/// Reads a stereo calibration from one file (see parse_stereo_calibration), or from two when
+/// intrinsics and extrinsics are split as OpenCV's stereo_calib writes them.
+inline StereoCalibration load_stereo_calibration(const std::string& file, const std::string& second_file = "",
+                                                 const CalibrationLoadOptions& opt = {}) {
+  if (!(opt.translation_to_m > 0) || !std::isfinite(opt.translation_to_m))
+    throw InvalidParameter("translation_to_m", "must be positive");
+  detail::CalibrationParts p;
+  const CalibrationEntries first = read_calibration_entries(read_text_file(file, opt.max_file_bytes), file);
+  detail::read_calibration_text({file, first}, opt, p);
+  if (second_file.empty()) return detail::finish_calibration({file, first}, opt, p);
+  const CalibrationEntries second = read_calibration_entries(read_text_file(second_file, opt.max_file_bytes), second_file);
+  detail::read_calibration_text({second_file, second}, opt, p);
+  // A field that fails the final checks is in whichever file gave it; name both, no line.
+  const std::string both = file + " + " + second_file;
+  const CalibrationEntries none;
+  for (std::size_t& l : p.line) l = 0;
+  p.size_line = 0;
+  return detail::finish_calibration({both, none}, opt, p);
 }
 
 /// Writes a calibration the way load_stereo_calibration reads it (and OpenCV tools do).
