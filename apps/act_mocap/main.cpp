@@ -80,19 +80,9 @@ int main(int argc, char** argv) {
   CLI::App app{"Summary and CSV export of a MoCap clip as act's 13-joint skeleton (W: ENU, z up, metres)"};
   std::string clip = "synthetic:walker", asf, csv, frame_data;
   double rate = 0, amc_rate = 120, at = 0;
-  const CLI::Validator clip_exists(
-      [](std::string& s) -> std::string {
-        try {
-          (void)act::apps::find_clip(s);
-        } catch (const std::exception& e) {
-          return e.what();
-        }
-        return {};
-      },
-      "CLIP", "CLIP");
   app.add_option("clip,--clip", clip, ".amc (with its .asf) or .bvh; a bare name is also looked up in $ACT_MOCAP_DIR; "
                                       "synthetic:walker (the default) or synthetic:dancer need no data")
-      ->check(clip_exists)->capture_default_str();
+      ->check(act::apps::clip_exists())->capture_default_str();
   app.add_option("--asf", asf, "skeleton for an .amc (default: NN_MM.amc -> NN.asf, nameK.amc -> name.asf)")->check(CLI::ExistingFile);
   app.add_option("--amc-rate", amc_rate, "AMC frame rate in Hz (AMC files do not store it; CMU records at 120)")
       ->check(finite_range(act::mocap::kMinClipRateHz, act::mocap::kMaxClipRateHz, "Hz"))->capture_default_str();

@@ -28,6 +28,10 @@
 
 #include "onboard_log.hpp"
 
+#include <act_apps/cli.hpp>
+#include <act_apps/clips.hpp>
+#include <act_apps/output.hpp>
+
 #include <CLI/CLI.hpp>
 
 #include <pthread.h>
@@ -73,34 +77,26 @@ struct Window {  // a fault injected over [start, start + length) of filming tim
   bool contains(double t) const { return start >= 0 && t >= start && t < start + length; }
 };
 
-Window parse_window(const std::string& s, const char* option) {
+/// START:DURATION (s) -> a window; false when malformed.
+bool parse_window(const std::string& s, Window& w) {
   const auto colon = s.find(':');
-  Window w;
-  try {
-    if (colon == std::string::npos) throw std::invalid_argument("");
-    std::size_t a = 0, b = 0;
-    w.start = std::stod(s.substr(0, colon), &a);
-    w.length = std::stod(s.substr(colon + 1), &b);
-    if (a != colon || b != s.size() - colon - 1) throw std::invalid_argument("");
-  } catch (const std::exception&) {
-    throw CLI::ValidationError(option, "expects START:DURATION in seconds, e.g. 5:3, got '" + s + "'");
-  }
-  if (!(w.start >= 0) || !(w.length > 0) || !std::isfinite(w.start) || !std::isfinite(w.length))
-    throw CLI::ValidationError(option, "START must be >= 0 and DURATION > 0, finite");
-  return w;
+  if (colon == std::string::npos) return false;
+  double a = 0, b = 0;
+  if (!act::apps::detail::read_double(s.substr(0, colon), a) || !act::apps::detail::read_double(s.substr(colon + 1), b))
+    return false;
+  if (!(a >= 0) || !(b > 0) || !std::isfinite(a) || !std::isfinite(b)) return false;
+  w.start = a;
+  w.length = b;
+  return true;
 }
 
-fs::path resolve_clip(const std::string& arg) {
-  if (fs::is_regular_file(arg)) return arg;
-  const char* env = std::getenv("ACT_MOCAP_DIR");
-  if (env != nullptr && *env != '\0') {
-    for (const char* ext : {"", ".amc", ".bvh"}) {
-      const fs::path p = fs::path(env) / (arg + ext);
-      if (fs::is_regular_file(p)) return p;
-    }
-    throw CLI::ValidationError("--subject-clip", "'" + arg + "' is neither a file nor a clip in ACT_MOCAP_DIR=" + env);
-  }
-  throw CLI::ValidationError("--subject-clip", "'" + arg + "' is not a file, and ACT_MOCAP_DIR is not set to look it up by name");
+CLI::Validator window_check(const std::string& option) {
+  return CLI::Validator(
+      [option](std::string& s) -> std::string {
+        Window w;
+        return parse_window(s, w) ? std::string() : "expects START:DURATION in seconds (START >= 0, DURATION > 0), got '" + s + "'";
+      },
+      "START:DURATION", "WINDOW");
 }
 
 bool best_view_axis(const act::SkeletonFrame<double>& f, Eigen::Vector3d& axis) {
@@ -113,7 +109,7 @@ bool best_view_axis(const act::SkeletonFrame<double>& f, Eigen::Vector3d& axis) 
 struct Options {
   std::string mavlink = "udpin:0.0.0.0:14540";
   std::string autopilot = "px4";
-  std::string clip;
+  std::string clip = "synthetic:walker";
   std::string perception = "perfect";
   double perception_latency = 0;
   double duration = 0;  // 0: the clip's length
@@ -160,8 +156,8 @@ class CameraLoop {
     } else {
       perception_ = std::make_unique<act::sim::PerfectPerception>();
     }
-    stall_ = o.stall_arg.empty() ? Window{} : parse_window(o.stall_arg, "--inject-planner-stall");
-    dropout_ = o.dropout_arg.empty() ? Window{} : parse_window(o.dropout_arg, "--inject-subject-dropout");
+    if (!o.stall_arg.empty()) parse_window(o.stall_arg, stall_);  // checked at parse
+    if (!o.dropout_arg.empty()) parse_window(o.dropout_arg, dropout_);
   }
 
   static cin::CinematographerParams<double> params(const Options& o) {
@@ -292,47 +288,50 @@ int main(int argc, char** argv) {
   CLI::App app{"act_onboard: ACT on the drone: MAVLink v2 to a PX4 / ArduPilot autopilot (docs/onboard.md)"};
   app.option_defaults()->always_capture_default();
   app.add_option("--mavlink", o.mavlink, "Link to the autopilot: udpin:HOST:PORT (PX4 SITL: udpin:0.0.0.0:14540), udpout:HOST:PORT, serial:DEVICE:BAUD");
-  app.add_option("--autopilot", o.autopilot, "px4 (OFFBOARD) or ardupilot (GUIDED)")->check(CLI::IsMember({"px4", "ardupilot"}));
-  app.add_option("--subject-clip", o.clip, "The subject: a CMU clip file, or a name in $ACT_MOCAP_DIR (e.g. 135_06)")->required();
+  app.add_option("--autopilot", o.autopilot, "px4 (OFFBOARD) or ardupilot (GUIDED)")->check(act::apps::one_of({"px4", "ardupilot"}));
+  app.add_option("--subject-clip", o.clip,
+                 "The subject: a CMU clip file, a name in $ACT_MOCAP_DIR (e.g. 135_06), or synthetic:walker / synthetic:dancer (no data needed)")
+      ->check(act::apps::clip_exists());
   app.add_option("--perception", o.perception, "perfect (the MoCap truth) or stereo (act_sim's stereo noise model, from the reported pose)")
-      ->check(CLI::IsMember({"perfect", "stereo"}));
+      ->check(act::apps::one_of({"perfect", "stereo"}));
   app.add_option("--perception-latency", o.perception_latency, "s from a skeleton's capture to its use (the two-clock seam)")
-      ->check(CLI::Range(0.0, 1.0));
-  app.add_option("--duration", o.duration, "s of filming, then the --on-exit action (0: the clip's length)")->check(CLI::Range(0.0, 3600.0));
-  app.add_option("--log", o.log_dir, "Directory for summary.json, frames.csv and setpoints.csv");
+      ->check(act::apps::finite_range(0.0, 1.0, "s"));
+  app.add_option("--duration", o.duration, "s of filming, then the --on-exit action (0: the clip's length)")->check(act::apps::finite_range(0.0, 3600.0, "s"));
+  app.add_option("--log", o.log_dir, "Directory for summary.json, frames.csv and setpoints.csv")->check(act::apps::output_dir());
   app.add_flag("--arm", o.arm, "Arm (and take off with --takeoff-alt) and request offboard; otherwise the pilot does");
-  app.add_option("--takeoff-alt", o.takeoff_alt, "m above home to take off to (needs --arm)")->check(CLI::Range(0.0, 100.0));
+  app.add_option("--takeoff-alt", o.takeoff_alt, "m above home to take off to (needs --arm)")->check(act::apps::finite_range(0.0, 100.0, "m"));
   app.add_option("--handover", o.handover, "pilot: wait for the pilot to select OFFBOARD/GUIDED; request: ask for it once airborne")
-      ->check(CLI::IsMember({"pilot", "request"}));
+      ->check(act::apps::one_of({"pilot", "request"}));
   app.add_option("--on-exit", o.on_exit, "On SIGINT/SIGTERM or at the end: hold, then hand back (loiter) or land")
-      ->check(CLI::IsMember({"hold", "land"}));
+      ->check(act::apps::one_of({"hold", "land"}));
   app.add_option("--gimbal", o.gimbal, "auto (the manager if announced, else mount), manager (PX4: SET_ATTITUDE), pitchyaw (ArduPilot), mount, none")
-      ->check(CLI::IsMember({"auto", "manager", "pitchyaw", "mount", "none"}));
-  app.add_option("--start-distance", o.distance, "m: the clip's first pose is placed this far in front of the drone")->check(CLI::Range(2.5, 20.0));
-  app.add_option("--setpoint-rate", o.setpoint_rate, "Hz")->check(CLI::Range(5.0, 200.0));
-  app.add_option("--geofence-radius", o.fence_radius, "m from home")->check(CLI::Range(1.0, 10000.0));
-  app.add_option("--geofence-max-alt", o.fence_max_alt, "m above home")->check(CLI::Range(1.0, 1000.0));
-  app.add_option("--geofence-min-alt", o.fence_min_alt, "m above home (act's viewpoints stay 0.3 m above it)")->check(CLI::Range(0.0, 100.0));
-  app.add_option("--low-battery", o.low_battery, "Land at or below this fraction of battery (SYS_STATUS)")->check(CLI::Range(0.0, 0.99));
-  app.add_option("--subject-hold-after", o.hold_after, "s without the subject before holding")->check(CLI::Range(0.1, 60.0));
-  app.add_option("--subject-lost-after", o.lost_after, "s without the subject before landing")->check(CLI::Range(0.2, 600.0));
-  app.add_option("--connect-timeout", o.connect_timeout, "s to wait for the autopilot before giving up")->check(CLI::Range(1.0, 3600.0));
-  app.add_option("--sysid", o.sysid, "our MAVLink system id")->check(CLI::Range(1, 255));
-  app.add_option("--compid", o.compid, "our MAVLink component id (191: onboard computer)")->check(CLI::Range(1, 255));
+      ->check(act::apps::one_of({"auto", "manager", "pitchyaw", "mount", "none"}));
+  app.add_option("--start-distance", o.distance, "m: the clip's first pose is placed this far in front of the drone")->check(act::apps::finite_range(2.5, 20.0, "m"));
+  app.add_option("--setpoint-rate", o.setpoint_rate, "Hz")->check(act::apps::finite_range(5.0, 200.0, "Hz"));
+  app.add_option("--geofence-radius", o.fence_radius, "m from home")->check(act::apps::finite_range(1.0, 10000.0, "m"));
+  app.add_option("--geofence-max-alt", o.fence_max_alt, "m above home")->check(act::apps::finite_range(1.0, 1000.0, "m"));
+  app.add_option("--geofence-min-alt", o.fence_min_alt, "m above home (act's viewpoints stay 0.3 m above it)")->check(act::apps::finite_range(0.0, 100.0, "m"));
+  app.add_option("--low-battery", o.low_battery, "Land at or below this fraction of battery (SYS_STATUS)")->check(act::apps::finite_range(0.0, 0.99));
+  app.add_option("--subject-hold-after", o.hold_after, "s without the subject before holding")->check(act::apps::finite_range(0.1, 60.0, "s"));
+  app.add_option("--subject-lost-after", o.lost_after, "s without the subject before landing")->check(act::apps::finite_range(0.2, 600.0, "s"));
+  app.add_option("--connect-timeout", o.connect_timeout, "s to wait for the autopilot before giving up")->check(act::apps::finite_range(1.0, 3600.0, "s"));
+  app.add_option("--sysid", o.sysid, "our MAVLink system id")->check(act::apps::integer_range<int>(1, 255));
+  app.add_option("--compid", o.compid, "our MAVLink component id (191: onboard computer)")->check(act::apps::integer_range<int>(1, 255));
   app.add_option("--status", o.status, "The live status line: auto (on a terminal), line (one per second), none")
-      ->check(CLI::IsMember({"auto", "line", "none"}));
-  app.add_option("--seed", o.seed, "Seed of the stereo perception noise");
+      ->check(act::apps::one_of({"auto", "line", "none"}));
+  app.add_option("--seed", o.seed, "Seed of the stereo perception noise")
+      ->check(act::apps::integer_range<std::uint64_t>(0, std::numeric_limits<std::uint64_t>::max()));
   app.add_flag("--no-realtime", o.no_realtime, "Do not ask for SCHED_FIFO for the control loop");
-  app.add_option("--inject-planner-stall", o.stall_arg, "Test: the camera loop stops at START s of filming for DURATION s (START:DURATION)");
-  app.add_option("--inject-subject-dropout", o.dropout_arg, "Test: perception sees nobody from START for DURATION s of filming (START:DURATION)");
-  CLI11_PARSE(app, argc, argv);
+  app.add_option("--inject-planner-stall", o.stall_arg, "Test: the camera loop stops at START s of filming for DURATION s (START:DURATION)")
+      ->check(window_check("--inject-planner-stall"));
+  app.add_option("--inject-subject-dropout", o.dropout_arg, "Test: perception sees nobody from START for DURATION s of filming (START:DURATION)")
+      ->check(window_check("--inject-subject-dropout"));
+  if (const int rc = act::apps::parse(app, argc, argv); rc >= 0) return rc;
 
   try {
-    // ---- validate everything before connecting to anything.
-    if (!o.stall_arg.empty()) parse_window(o.stall_arg, "--inject-planner-stall");
-    if (!o.dropout_arg.empty()) parse_window(o.dropout_arg, "--inject-subject-dropout");
-    if (o.takeoff_alt > 0 && !o.arm) throw CLI::ValidationError("--takeoff-alt", "needs --arm");
-    if (o.lost_after <= o.hold_after) throw CLI::ValidationError("--subject-lost-after", "must be > --subject-hold-after");
+    // ---- validate everything before connecting to anything (the per-option checks ran at parse).
+    if (o.takeoff_alt > 0 && !o.arm) throw std::invalid_argument("--takeoff-alt: needs --arm");
+    if (o.lost_after <= o.hold_after) throw std::invalid_argument("--subject-lost-after: must be > --subject-hold-after");
     ob::OffboardParams sp;
     sp.autopilot = o.autopilot == "px4" ? ob::AutopilotKind::px4 : ob::AutopilotKind::ardupilot;
     sp.system_id = static_cast<std::uint8_t>(o.sysid);
@@ -354,9 +353,8 @@ int main(int argc, char** argv) {
     sp.subject_hold_after_s = o.hold_after;
     sp.subject_lost_after_s = o.lost_after;
     ob::OffboardSession session(sp);  // validates (throws act::InvalidParameter naming the field)
-    const act::sim::ClipReplay clip(act::mocap::resample(act::mocap::load_clip(resolve_clip(o.clip)), 25.0));
+    const act::sim::ClipReplay clip(act::mocap::resample(act::apps::load(act::apps::find_clip(o.clip)), 25.0));
     const double film_s = o.duration > 0 ? o.duration : clip.duration();
-    OnboardLog log(o.log_dir, film_s, now_s());  // checks the directory is writable before anything flies
 
     // Real time first, so the link's receive thread (created next) inherits it: the control loop
     // then never waits on a lock held by a preempted normal-priority thread.
@@ -365,7 +363,14 @@ int main(int argc, char** argv) {
     cp.url = o.mavlink;
     cp.sysid = sp.system_id;
     cp.compid = sp.component_id;
-    ob::MavlinkConnection link(cp);
+    std::unique_ptr<ob::MavlinkConnection> connection;
+    try {
+      connection = std::make_unique<ob::MavlinkConnection>(cp);
+    } catch (const std::exception& e) {
+      throw std::runtime_error(std::string("--mavlink ") + o.mavlink + ": " + e.what());
+    }
+    ob::MavlinkConnection& link = *connection;
+    OnboardLog log(o.log_dir, film_s, now_s());  // the directory was checked at parse; created now
 
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
@@ -452,9 +457,6 @@ int main(int argc, char** argv) {
                 std::string(to_string(session.state())).c_str(), session.stats().setpoints_sent,
                 o.log_dir.empty() ? "" : ("; wrote " + o.log_dir + "/summary.json, frames.csv, setpoints.csv").c_str());
     return exit_reason == "no_autopilot" ? 2 : 0;
-  } catch (const CLI::Error& e) {
-    std::fprintf(stderr, "act_onboard: %s: %s\n", e.get_name().c_str(), e.what());
-    return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "act_onboard: %s\n", e.what());
     return 1;

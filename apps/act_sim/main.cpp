@@ -326,19 +326,9 @@ int main(int argc, char** argv) {
                "Without a clip it films the built-in synthetic walker and dancer (act/mocap/synthetic.hpp)."};
   app.get_formatter()->column_width(42);
   auto* g_in = "Input";
-  const CLI::Validator clip_exists(
-      [](std::string& s) -> std::string {
-        try {
-          (void)act::apps::find_clip(s);
-        } catch (const std::exception& e) {
-          return e.what();
-        }
-        return {};
-      },
-      "CLIP", "CLIP");
   app.add_option("--clip", o.clip_args, "A clip file (.amc with its .asf beside it, or .bvh), a clip name looked up in "
                                        "$ACT_MOCAP_DIR (e.g. 02_01), or synthetic:walker / synthetic:dancer. Repeatable.")
-      ->check(clip_exists)->group(g_in);
+      ->check(act::apps::clip_exists())->group(g_in);
   app.add_option("--clips", o.clips_dir, "Every .amc and .bvh file in this directory (batch).")->check(CLI::ExistingDirectory)->group(g_in);
   app.add_option("--set", o.sets, "A named clip set: 'slow' (walks, 135_06, 120_09/11, zombie) or 'fast' (dances, runs) from "
                                   "$ACT_MOCAP_DIR, or 'synthetic' (the built-in walker and dancer, the default without a clip). "

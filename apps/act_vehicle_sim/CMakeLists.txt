@@ -6,7 +6,7 @@ if(NOT CLI11_FOUND)
   return()
 endif()
 add_executable(act_vehicle_sim main.cpp)
-target_link_libraries(act_vehicle_sim PRIVATE act::vehicle act::onboard CLI11::CLI11 act_warnings)
+target_link_libraries(act_vehicle_sim PRIVATE act::vehicle act::onboard act_apps_common CLI11::CLI11 act_warnings)
 install(TARGETS act_vehicle_sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 if(ACT_BUILD_TESTS)
@@ -24,17 +24,5 @@ if(ACT_BUILD_TESTS)
   add_test(NAME act_vehicle_sim_offboard
            COMMAND act_vehicle_sim_offboard $<TARGET_FILE:act_vehicle_sim> ${CMAKE_CURRENT_BINARY_DIR}/offboard)
   set_tests_properties(act_vehicle_sim_offboard PROPERTIES LABELS app TIMEOUT 60)
-  # Option validation: each bad value exits 1 with a message naming the option.
-  foreach(case "--latency|nan" "--autopilot|inav" "--event|3:explode" "--start|1" "--battery-start|150"
-               "--mavlink|tcp:1.2.3.4:5" "--gimbal|sony" "--offboard-loss-action|panic" "--wind|1,inf"
-               "--offboard-loss-timeout|0" "--duration|-1" "--start-airborne|inf")
-    string(REPLACE "|" ";" parts "${case}")
-    list(GET parts 0 opt)
-    list(GET parts 1 val)
-    string(REPLACE "--" "" name "${opt}")
-    add_test(NAME act_vehicle_sim_rejects_${name}
-             COMMAND ${CMAKE_COMMAND} -DSIM=$<TARGET_FILE:act_vehicle_sim> -DOPT=${opt} -DVAL=${val}
-                     -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_reject.cmake)
-    set_tests_properties(act_vehicle_sim_rejects_${name} PROPERTIES LABELS app)
-  endforeach()
+  # Every option with a bad value: tests/apps/bad_options.cmake (apps_reject_bad_options).
 endif()

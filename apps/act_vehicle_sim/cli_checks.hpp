@@ -1,8 +1,9 @@
-// apps/act_vehicle_sim/cli_checks.hpp: the option validators act_vehicle_sim needs (finite
-// ranges, "A,B" pairs, TIME:KIND events). Minimal and local to this app until the shared
-// validators of apps/common (branch harden) land; CLI11's own Range lets NaN through, these
-// do not. Each failure message names the option (CLI11 prefixes it).
+// apps/act_vehicle_sim/cli_checks.hpp: the option validators only act_vehicle_sim needs ("A,B"
+// lists of finite numbers, TIME:KIND events), on top of the shared ones (act_apps/cli.hpp:
+// finite_range, one_of, integer_range). Each failure message names the option (CLI11 prefixes it).
 #pragma once
+
+#include <act_apps/cli.hpp>
 
 #include <CLI/CLI.hpp>
 
@@ -13,24 +14,9 @@
 
 namespace act_vehicle_sim {
 
-/// Parses a whole string as a finite double; false on anything else.
+/// Parses a whole string as a finite double (act_apps' locale-free reader); false on anything else.
 inline bool parse_finite(const std::string& s, double& out) {
-  if (s.empty()) return false;
-  char* end = nullptr;
-  out = std::strtod(s.c_str(), &end);
-  return end == s.c_str() + s.size() && std::isfinite(out);
-}
-
-/// A finite number in [lo, hi].
-inline CLI::Validator finite_range(double lo, double hi) {
-  return CLI::Validator(
-      [lo, hi](std::string& s) -> std::string {
-        double v = 0;
-        if (!parse_finite(s, v)) return "'" + s + "' is not a finite number";
-        if (v < lo || v > hi) return "'" + s + "' is outside [" + CLI::detail::to_string(lo) + ", " + CLI::detail::to_string(hi) + "]";
-        return {};
-      },
-      "FINITE in [" + CLI::detail::to_string(lo) + ", " + CLI::detail::to_string(hi) + "]");
+  return act::apps::detail::read_double(s, out) && std::isfinite(out);
 }
 
 /// n comma-separated finite numbers, each in [lo, hi] ("3,-2").

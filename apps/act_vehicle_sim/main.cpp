@@ -18,6 +18,8 @@
 
 #include "cli_checks.hpp"
 
+#include <act_apps/output.hpp>
+
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -345,7 +347,7 @@ int run(const Options& o) {
 
 int main(int argc, char** argv) {
   using act_vehicle_sim::finite_list;
-  using act_vehicle_sim::finite_range;
+  using act::apps::finite_range;
   Options o;
   CLI::App app{"act_vehicle_sim: a simulated multicopter speaking MAVLink 2 (PX4-like offboard rules by default; "
                "ArduCopter-like with --autopilot ardupilot). Not PX4's estimator, mixer or failsafe state machine: "
@@ -364,7 +366,7 @@ int main(int argc, char** argv) {
           },
           "URL"));
   app.add_option("--autopilot", o.autopilot, "Autopilot flavour")->check(CLI::IsMember({"px4", "ardupilot"}))->capture_default_str();
-  app.add_option("--sysid", o.sysid, "MAVLink system id of the vehicle")->check(CLI::Range(1, 255))->capture_default_str();
+  app.add_option("--sysid", o.sysid, "MAVLink system id of the vehicle")->check(act::apps::integer_range<int>(1, 255))->capture_default_str();
   app.add_option("--home-alt", o.home_alt, "AMSL altitude (m) of the local origin / ground")->check(finite_range(-500, 9000))->capture_default_str();
   app.add_option("--home-lat", o.home_lat, "Latitude (deg) of the local origin")->check(finite_range(-89, 89))->capture_default_str();
   app.add_option("--home-lon", o.home_lon, "Longitude (deg) of the local origin")->check(finite_range(-180, 180))->capture_default_str();
@@ -402,9 +404,11 @@ int main(int argc, char** argv) {
   app.add_option("--duration", o.duration, "Exit after this much simulation time (s); 0 = until SIGINT/SIGTERM")
       ->check(finite_range(0, 1e6))
       ->capture_default_str();
-  app.add_option("--truth-log", o.truth_log, "CSV of the true state (docs/vehicle_sim.md: columns, frames)");
+  app.add_option("--truth-log", o.truth_log, "CSV of the true state (docs/vehicle_sim.md: columns, frames)")
+      ->check(act::apps::output_file());
   app.add_option("--log-rate", o.log_rate, "Truth-log rows per second (the physics rate decimated)")->check(finite_range(1, 10000))->capture_default_str();
-  app.add_option("--summary", o.summary, "Write the one-line JSON summary here instead of stdout");
+  app.add_option("--summary", o.summary, "Write the one-line JSON summary here instead of stdout")
+      ->check(act::apps::output_file());
   app.add_option("--physics-rate", o.physics_rate, "Physics and controller rate (Hz)")->check(finite_range(50, 2000))->capture_default_str();
   app.add_option("--tilt-max", o.tilt_max_deg, "Tilt limit (deg, MPC_TILTMAX_AIR)")->check(finite_range(5, 80))->capture_default_str();
   app.add_option("--position-valid-after", o.position_valid_after, "s after boot before the local position is valid "
@@ -412,16 +416,7 @@ int main(int argc, char** argv) {
       ->check(finite_range(0, 60))
       ->capture_default_str();
   app.add_flag("--quiet", o.quiet, "No progress line on stderr");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "act_vehicle_sim: " << e.what() << "\n";
-    return 1;
-  }
+  if (const int rc = act::apps::parse(app, argc, argv); rc >= 0) return rc;
   if (o.log_rate > o.physics_rate) {
     std::cerr << "act_vehicle_sim: --log-rate: " << o.log_rate << " exceeds --physics-rate " << o.physics_rate << "\n";
     return 1;

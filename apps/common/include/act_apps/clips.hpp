@@ -5,12 +5,15 @@
 //   clip_set("slow") / ("fast")     the paper's sets (act/mocap/clip_sets.hpp) in $ACT_MOCAP_DIR
 //   clip_set("synthetic")           the walker and the dancer
 //   load(clip)                      the 13-joint sequence at the clip's own rate
+//   ->check(clip_exists())          the CLI11 check of a clip option
 // Errors are std::runtime_error naming what was asked and where it was looked for.
 #pragma once
 
 #include <act/mocap/clip_sets.hpp>
 #include <act/mocap/load.hpp>
 #include <act/mocap/synthetic.hpp>
+
+#include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <cstdlib>
@@ -64,6 +67,20 @@ inline ClipSource find_clip(const std::string& arg, const std::filesystem::path&
   }
   throw std::runtime_error("clip '" + arg + "' is not a file, and ACT_MOCAP_DIR is not set to look it up by name "
                            "(synthetic:walker and synthetic:dancer need no data)");
+}
+
+/// A CLI11 check that the option names a clip find_clip() resolves (its message says why not).
+inline CLI::Validator clip_exists() {
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        try {
+          (void)find_clip(s);
+        } catch (const std::exception& e) {
+          return e.what();
+        }
+        return {};
+      },
+      "CLIP", "CLIP");
 }
 
 /// The names of the clip sets clip_set() knows.
