@@ -11,8 +11,14 @@ if(ACT_BUILD_TESTS)
     endif()
   endforeach()
   string(REPLACE ";" "|" _apps "${_apps}")
+  # Under the sanitizers only the cases marked '*' (issue 13's and one an app): each app run
+  # costs a second there, and every case goes through the same validators.
+  set(_quick OFF)
+  if(CMAKE_CXX_FLAGS MATCHES "sanitize")
+    set(_quick ON)
+  endif()
   add_test(NAME apps_reject_bad_options
-           COMMAND ${CMAKE_COMMAND} "-DAPPS=${_apps}" -DWORK=${CMAKE_CURRENT_BINARY_DIR}/bad_options
+           COMMAND ${CMAKE_COMMAND} "-DAPPS=${_apps}" -DWORK=${CMAKE_CURRENT_BINARY_DIR}/bad_options -DQUICK=${_quick}
                    -P ${PROJECT_SOURCE_DIR}/tests/apps/bad_options.cmake)
   set_tests_properties(apps_reject_bad_options PROPERTIES LABELS app TIMEOUT 600)
   # The shared pieces themselves (apps/common).

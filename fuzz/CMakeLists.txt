@@ -14,6 +14,10 @@
 #    and leaves the input in build-fuzz/fuzz/work/<name>/artifacts/.
 file(GLOB harnesses CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_*.cpp)
 list(SORT harnesses)
+if(ACT_BUILD_TESTS)
+  add_library(act_fuzz_replay_main OBJECT replay_main.cpp)  # compiled once for every replay driver
+  target_link_libraries(act_fuzz_replay_main PRIVATE act_warnings)
+endif()
 foreach(src IN LISTS harnesses)
   get_filename_component(stem ${src} NAME_WE)
   string(REGEX REPLACE "^fuzz_" "" name ${stem})
@@ -40,7 +44,7 @@ foreach(src IN LISTS harnesses)
   endforeach()
 
   if(ACT_BUILD_TESTS)
-    add_executable(${stem}_replay ${src} replay_main.cpp)
+    add_executable(${stem}_replay ${src} $<TARGET_OBJECTS:act_fuzz_replay_main>)
     target_link_libraries(${stem}_replay PRIVATE act::act act_warnings)
     add_test(NAME ${stem}_replay COMMAND ${stem}_replay ${inputs})
     set_tests_properties(${stem}_replay PROPERTIES LABELS "fuzz-replay" TIMEOUT 300)

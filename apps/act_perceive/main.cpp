@@ -18,6 +18,7 @@
 #include <act/perception/stereo_renderer.hpp>
 
 #include <act_apps/cli.hpp>
+#include <act_apps/clips.hpp>
 #include <act_apps/output.hpp>
 
 #include <CLI/CLI.hpp>
@@ -224,8 +225,8 @@ int demo(const std::string& out_dir, int frames, const std::string& aloe) {
   std::vector<SkeletonFrame<double>> poses;
   std::string source = "act's synthetic walker";
   SkeletonSequence<double> seq;
-  if (const char* dir = std::getenv("ACT_MOCAP_DIR"); dir != nullptr && *dir && fs::exists(fs::path(dir) / "02_01.amc")) {
-    seq = mocap::load_clip(fs::path(dir) / "02_01.amc");
+  if (const fs::path dir = act::apps::mocap_dir(); !dir.empty() && fs::exists(dir / "02_01.amc")) {
+    seq = mocap::load_clip(dir / "02_01.amc");
     source = "CMU 02_01 (walk)";
   } else {
     seq = mocap::synthetic_clip(mocap::SyntheticMotion::walker);

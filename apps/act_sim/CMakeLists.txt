@@ -22,6 +22,13 @@ if(ACT_BUILD_TESTS)
             -DOUT=${CMAKE_CURRENT_BINARY_DIR}/first_run -P ${CMAKE_CURRENT_SOURCE_DIR}/smoke_test.cmake)
   set_tests_properties(act_sim_first_run PROPERTIES LABELS app TIMEOUT 300)
 endif()
+# One system: no plots (they compare two), and the last line does not claim any.
+if(ACT_BUILD_TESTS)
+  add_test(NAME act_sim_one_system COMMAND act_sim --systems act --duration 2 --out ${CMAKE_CURRENT_BINARY_DIR}/one_system)
+  set_tests_properties(act_sim_one_system PROPERTIES LABELS app ENVIRONMENT "ACT_MOCAP_DIR="
+    PASS_REGULAR_EXPRESSION "Wrote [^\n]*act_frames.csv[^\n]*\n\\(no plots: they compare both systems"
+    FAIL_REGULAR_EXPRESSION "Wrote [^\n]*(png|activetrack)")
+endif()
 # The README's CMU run, shortened: one CMU clip, both systems, plots and video.
 if(ACT_BUILD_TESTS AND ACT_MOCAP_DIR)
   add_test(NAME act_sim_smoke

@@ -1,6 +1,7 @@
 # Every option of every app, given a bad value: the app must exit 1, name the option in its
 # message and write nothing (issue 13: apps validate everything before they start). Each case
-# is "app|option named in the message|arguments...", '|'-separated. An app whose binary was not
+# is "app|option named in the message|arguments...", '|'-separated; with -DQUICK=ON (the
+# sanitizer presets) only the cases starting with '*' run. An app whose binary was not
 # built (APPS lacks it) is skipped with its cases; the data-dependent defaults are off
 # (ACT_MOCAP_DIR unset), so nothing here needs the CMU clips.
 #   cmake "-DAPPS=act_sim=/path/act_sim|act_mocap=..." -DWORK=dir -P bad_options.cmake
@@ -14,27 +15,27 @@ set(NODIR ${WORK}/no/such)  # a directory that does not exist
 file(WRITE ${WORK}/file.txt "not a directory\n")
 set(cases
   # act_sim: the inputs issue 13 lists, then every other option
-  "act_sim|--lag|--lag|nan"
-  "act_sim|--duration|--duration|-1"
-  "act_sim|--duration|--duration|nan"
-  "act_sim|--fov|--fov|nan"
-  "act_sim|--fov|--fov|0"
-  "act_sim|--fov|--fov|200"
-  "act_sim|--drop-frames|--drop-frames|1.5"
-  "act_sim|--drop-joints|--drop-joints|nan"
-  "act_sim|--stereo-mount-pitch|--stereo-mount-pitch|nan"
-  "act_sim|--seed|--seed|-1"
-  "act_sim|--refiner|--refiner|foo"
-  "act_sim|--timing|--timing|foo"
-  "act_sim|--fallback|--fallback|foo"
-  "act_sim|--side|--side|foo"
-  "act_sim|--voter-mode|--voter-mode|foo"
-  "act_sim|--end|--end|foo"
-  "act_sim|--end|--end|brake"
-  "act_sim|--rate|--rate|1e6"
-  "act_sim|--start-height|--start-height|-5"
-  "act_sim|--video-width|--video|--video-width|0"
-  "act_sim|--clip|--clip|${NODIR}/x.amc"
+  "*act_sim|--lag|--lag|nan"
+  "*act_sim|--duration|--duration|-1"
+  "*act_sim|--duration|--duration|nan"
+  "*act_sim|--fov|--fov|nan"
+  "*act_sim|--fov|--fov|0"
+  "*act_sim|--fov|--fov|200"
+  "*act_sim|--drop-frames|--drop-frames|1.5"
+  "*act_sim|--drop-joints|--drop-joints|nan"
+  "*act_sim|--stereo-mount-pitch|--stereo-mount-pitch|nan"
+  "*act_sim|--seed|--seed|-1"
+  "*act_sim|--refiner|--refiner|foo"
+  "*act_sim|--timing|--timing|foo"
+  "*act_sim|--fallback|--fallback|foo"
+  "*act_sim|--side|--side|foo"
+  "*act_sim|--voter-mode|--voter-mode|foo"
+  "*act_sim|--end|--end|foo"
+  "*act_sim|--end|--end|brake"
+  "*act_sim|--rate|--rate|1e6"
+  "*act_sim|--start-height|--start-height|-5"
+  "*act_sim|--video-width|--video|--video-width|0"
+  "*act_sim|--clip|--clip|${NODIR}/x.amc"
   "act_sim|--clip|--clip|synthetic:runner"
   "act_sim|--clips|--clips|${NODIR}"
   "act_sim|--clips|--clips|${WORK}"
@@ -91,7 +92,7 @@ set(cases
   "act_sim|--yaw-timing|--yaw-timing|sometimes"
   "act_sim|--yaw-timing|--yaw-timing|own|--end|natural"
   # act_mocap
-  "act_mocap|--clip|${NODIR}/x.bvh"
+  "*act_mocap|--clip|${NODIR}/x.bvh"
   "act_mocap|--clip|--clip|synthetic:"
   "act_mocap|--asf|--asf|${NODIR}/x.asf"
   "act_mocap|--amc-rate|--amc-rate|0"
@@ -102,7 +103,7 @@ set(cases
   "act_mocap|--frame-data|--frame-data|${NODIR}/x.dat"
   "act_mocap|--at|--at|-1"
   # act_refine_eval
-  "act_refine_eval|--clips|--clips|${NODIR}"
+  "*act_refine_eval|--clips|--clips|${NODIR}"
   "act_refine_eval|--out|--out|${WORK}/file.txt/x"
   "act_refine_eval|--rate|--rate|0"
   "act_refine_eval|--seconds|--seconds|nan"
@@ -119,18 +120,18 @@ set(cases
   "act_refine_eval|--outlier-probability|--outlier-probability|2"
   "act_refine_eval|--drop-probability|--drop-probability|-1"
   # viewpoint_eval
-  "viewpoint_eval|--clips|--clips|${NODIR}"
+  "*viewpoint_eval|--clips|--clips|${NODIR}"
   "viewpoint_eval|--out|--out|${WORK}/file.txt/x"
   "viewpoint_eval|--rate|--rate|1e6"
   "viewpoint_eval|--weight|--weight|-1"
   "viewpoint_eval|--hfov|--hfov|180"
   # planning_compare
-  "planning_compare|--cases|--cases|0"
+  "*planning_compare|--cases|--cases|0"
   "planning_compare|--cases|--cases|1e9"
   "planning_compare|--seed|--seed|-1"
   "planning_compare|--detours|--detours|-1"
   # act_perceive
-  "act_perceive|--left|--left|${NODIR}/left.avi"
+  "*act_perceive|--left|--left|${NODIR}/left.avi"
   "act_perceive|--right|--right|${NODIR}/right_%03d.png"
   "act_perceive|--calib|--calib|${NODIR}/rig.yml"
   "act_perceive|--calib2|--calib2|${NODIR}/rig2.yml"
@@ -150,6 +151,11 @@ set(cases
 set(failed 0)
 set(ran 0)
 foreach(c IN LISTS cases)
+  if(c MATCHES "^\\*")
+    string(SUBSTRING "${c}" 1 -1 c)
+  elseif(QUICK)
+    continue()
+  endif()
   string(REPLACE "|" ";" parts "${c}")
   list(POP_FRONT parts app option)
   set(exe "")
