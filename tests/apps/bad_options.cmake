@@ -152,7 +152,7 @@ set(cases
   "act_onboard|--subject-clip|--subject-clip|${NODIR}/x.amc"
   "act_onboard|--subject-clip|--subject-clip|synthetic:runner"
   "act_onboard|--perception|--perception|lidar"
-  "act_onboard|--perception-latency|--perception-latency|nan"
+  "*act_onboard|--perception-latency|--perception-latency|nan"
   "act_onboard|--perception-latency|--perception-latency|2"
   "act_onboard|--duration|--duration|-1"
   "act_onboard|--log|--log|${WORK}/file.txt/x"
@@ -182,7 +182,7 @@ set(cases
   "act_onboard|--mavlink|--mavlink|tcp:1.2.3.4:5"
   "act_onboard|--mavlink|--mavlink|udpin:0.0.0.0:99999"
   # act_vehicle_sim
-  "act_vehicle_sim|--latency|--latency|nan"
+  "*act_vehicle_sim|--latency|--latency|nan"
   "act_vehicle_sim|--autopilot|--autopilot|inav"
   "act_vehicle_sim|--event|--event|3:explode"
   "act_vehicle_sim|--start|--start|1"
