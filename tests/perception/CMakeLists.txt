@@ -46,3 +46,5 @@ act_add_test(NAME test_perception_calibration SOURCES test_perception_calibratio
 # Stereo sources, recording and replay: scripted cameras, real video files, temp recordings.
 act_add_test(NAME test_perception_stereo_source SOURCES test_perception_stereo_source.cpp LIBS act::perception)
 act_add_test(NAME test_recorded_keypoints SOURCES test_recorded_keypoints.cpp LIBS act::perception)
+# The renderer's sensor noise: independent per frame, restarted by reset() (seconds, no data).
+act_add_test(NAME test_renderer_noise SOURCES test_renderer_noise.cpp LIBS act::perception)

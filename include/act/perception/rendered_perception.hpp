@@ -17,7 +17,7 @@
 //
 // Cost: only the body's box plus the margins the fast path reads is rendered
 // (StereoRendererParams::region; bench/perception measures both). Deterministic: the
-// renderer's noise and the detector's draws are seeded (reset() restarts them), nothing
+// renderer's per-frame noise and the detector's draws are seeded (reset() restarts both), nothing
 // reads a clock; cv::StereoSGBM splits its work into as many stripes as OpenCV has
 // threads, so run with cv::setNumThreads(1) (act_sim does) when results must repeat
 // across machines with different core counts.
@@ -130,6 +130,9 @@ class SimulatedStereoRig {
   /// The left camera's mount on the body (forward, tilted by mount_pitch).
   const Transform<double, frame::B, frame::C>& camera_mount() const noexcept { return T_BC_; }
 
+  /// Restarts the renderer's frame counter (its per-frame sensor noise repeats from the first frame).
+  void reset() noexcept { renderer_.reset(); }
+
   /// Renders `body` (W) seen from the drone at T_WB into `out`. False when the renderer
   /// could not allocate (the frame is lost); never throws.
   bool render(const SkeletonFrame<double>& body, const Transform<double, frame::W, frame::B>& T_WB,
@@ -180,6 +183,7 @@ class RenderedPerception final : public sim::PerceptionModel {
   const SkeletonResult& last_result() const noexcept { return result_; }
 
   void reset() override {
+    rig_.reset();
     stand_in_.reseed();
     stats_ = {};
   }

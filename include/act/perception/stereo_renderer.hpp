@@ -7,8 +7,10 @@
 // hit point in W, so both cameras see the same texture where they see the same point,
 // which is what a stereo matcher relies on; shading is Lambertian (view independent) for
 // the same reason. Rendering is ray casting with the nearest hit kept per ray (a z-buffer
-// by construction), 2x2 supersampled against aliasing, with seeded Gaussian sensor noise,
-// so a given call is deterministic. Outputs: left/right BGR images, the ground-truth depth
+// by construction), 2x2 supersampled against aliasing, with Gaussian sensor noise drawn
+// afresh for every frame: its seed mixes the params' seed, the frame counter (calls to
+// render() since construction or reset()) and the camera, so consecutive frames of a
+// static scene get independent noise, and a run (or a reset()) repeats byte for byte. Outputs: left/right BGR images, the ground-truth depth
 // of the left camera (Z in the rectified frame R) and the ground-truth 2D keypoints.
 //
 // Region of interest (for perception in the simulator loop, act/perception/
@@ -17,7 +19,8 @@
 // no depth (+inf). A consumer that reads only pixels inside those margins (the keypoint
 // depth fast path, whose crops reach max_disparity + a few px left of a keypoint and a few
 // px to the other sides) sees the same scene as with the whole frame, at a fraction of
-// the cost (bench/perception). The sensor noise is drawn for the region only.
+// the cost (bench/perception). The sensor noise is drawn for the region only (from its
+// top-left corner, so a pixel's draw depends on the region's size).
 #pragma once
 
 #include <act/core/error.hpp>
@@ -156,6 +159,22 @@ class StereoRenderer {
  public:
   explicit StereoRenderer(const StereoRendererParams& p = {}) : p_(p) { p.validate(); }
   const StereoRendererParams& params() const noexcept { return p_; }
+
+  /// Restarts the frame counter: the next render() draws the first frame's sensor noise again.
+  void reset() noexcept { frame_ = 0; }
+  /// Frames rendered since construction or reset() (the noise's frame index of the next one).
+  std::uint64_t frame_index() const noexcept { return frame_; }
+
+  /// The sensor-noise seed of camera `c` (0 left, 1 right) at frame `frame`: splitmix64 of
+  /// the three, so neighbouring frames and the two cameras draw unrelated streams.
+  static std::uint64_t noise_seed(std::uint32_t seed, std::uint64_t frame, int c) noexcept {
+    std::uint64_t z = (static_cast<std::uint64_t>(seed) << 32) ^ (frame * 2 + static_cast<std::uint64_t>(c & 1));
+    z += 0x9E3779B97F4A7C15ull;
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    z ^= z >> 31;
+    return z ? z : 1;  // cv::RNG replaces a zero state by its own default
+  }
   StereoCamera camera() const { return p_.camera(); }
 
   /// Limb radius used for a joint's own body part (m): how far the visible surface at
@@ -175,9 +194,11 @@ class StereoRenderer {
   }
 
   /// Renders `pose` (W, valid joints only are drawn) seen from a rectified left camera at
-  /// T_WR, the right camera baseline_m along R's x axis.
+  /// T_WR, the right camera baseline_m along R's x axis. Advances the frame counter (the
+  /// sensor noise's), also when an allocation throws.
   void render(const SkeletonFrame<double>& pose, const Transform<double, frame::W, frame::R>& T_WR,
               RenderedStereoPair& out) {
+    const std::uint64_t fi = frame_++;
     build_body(pose);
     const StereoCamera cam = camera();
     const auto T_RW = T_WR.inverse();
@@ -211,7 +232,7 @@ class StereoRenderer {
       Transform<double, frame::W, frame::R> T = T_WR;
       T.translation = T_WR.apply(Eigen::Vector3d(c == 0 ? 0.0 : p_.baseline_m, 0, 0));
       render_view(T, out.region, c == 0 ? out.left : out.right, c == 0 ? &out.depth : nullptr,
-                  p_.seed + 7919u * static_cast<unsigned>(c));
+                  noise_seed(p_.seed, fi, c));
     }
     // Visible: the rendered depth at the joint's pixel is that of its own body part. The
     // head joint is the top of the head, on the silhouette: its sphere's centre is tested.
@@ -310,7 +331,7 @@ class StereoRenderer {
   }
 
   void render_view(const Transform<double, frame::W, frame::R>& T_WR, const cv::Rect& region, cv::Mat& img,
-                   cv::Mat* depth, std::uint32_t noise_seed) {
+                   cv::Mat* depth, std::uint64_t noise_state) {
     if (region.width != p_.size.width || region.height != p_.size.height) {
       img.setTo(cv::Scalar::all(128));
       if (depth) depth->setTo(std::numeric_limits<float>::infinity());
@@ -394,7 +415,7 @@ class StereoRenderer {
     if (p_.noise_sigma > 0 && !region.empty()) {
       noise_.create(p_.size, CV_16SC3);
       cv::Mat n = noise_(region), dst = img(region);
-      cv::RNG rng(noise_seed);
+      cv::RNG rng(noise_state);
       rng.fill(n, cv::RNG::NORMAL, cv::Scalar::all(0), cv::Scalar::all(p_.noise_sigma));
       cv::add(dst, n, dst, cv::noArray(), CV_8UC3);
     }
@@ -407,6 +428,7 @@ class StereoRenderer {
   Eigen::Vector3d head_centre_ = Eigen::Vector3d::Zero();
   bool head_centre_valid_ = false;
   cv::Mat noise_;
+  std::uint64_t frame_ = 0;  ///< sensor-noise frame index (render() calls since reset())
 };
 
 }  // namespace act::perception
