@@ -436,6 +436,38 @@ int main(int argc, char** argv) {
   app.add_option("--record", o.cam.record_dir, "Record every pair the perception thread took, the poses used and the calibration into DIR "
                                                "(replay: act_perceive --recording DIR, or --cameras recording:DIR)")
       ->check(act::apps::output_dir());
+  // Live cameras' format requests (VideoCaptureParams, camera_backend.hpp): set on V4L2 devices at
+  // open and read back; a device that refuses one is an error naming it; files and gst: pipelines
+  // ignore them with a warning. Untested on hardware in this project (docs/onboard.md).
+  std::string camera_size;
+  app.add_option("--camera-size", camera_size, "Live cameras: ask each V4L2 device for WIDTHxHEIGHT px (e.g. 752x480; "
+                                               "side-by-side: the full width); default: the device's")
+      ->check(CLI::Validator(
+          [](std::string& s) -> std::string {
+            try {
+              act::perception::parse_frame_size(s, "--camera-size");
+            } catch (const act::InvalidParameter& e) {  // CLI11 names the option: the message alone
+              return std::string(e.what()).substr(e.field().size() + 2);
+            }
+            return {};
+          },
+          "WxH", "FRAME_SIZE"));
+  app.add_option("--camera-fps", o.cam.fps, "Live cameras: ask each V4L2 device for this frame rate (e.g. 25); default: the device's")
+      ->check(act::apps::finite_range(1.0, 1000.0, "fps"));
+  app.add_option("--camera-fourcc", o.cam.fourcc, "Live cameras: ask each V4L2 device for this pixel format, 4 characters "
+                                                  "(GREY, YUYV, MJPG; v4l2-ctl --list-formats-ext); default: the device's")
+      ->check(CLI::Validator(
+          [](std::string& s) -> std::string {
+            act::perception::VideoCaptureParams v;
+            v.fourcc = s;
+            try {
+              v.validate();
+            } catch (const act::InvalidParameter& e) {
+              return std::string(e.what()).substr(e.field().size() + 2) + ", got '" + s + "'";
+            }
+            return {};
+          },
+          "XXXX", "FOURCC"));
   app.add_option("--camera-rate", o.cam.camera_rate, "Hz of the simulated camera")->check(act::apps::finite_range(1.0, 100.0, "Hz"));
   app.add_option("--render-supersample", o.cam.render_supersample,
                  "The simulated camera's rays per pixel side (1 in real time; act_sim renders with 2 offline)")
@@ -445,6 +477,10 @@ int main(int argc, char** argv) {
   if (const int rc = act::apps::parse(app, argc, argv); rc >= 0) return rc;
   o.cam.pitch_given = pitch->count() > 0;
   o.cam.seed = o.seed;
+  if (!camera_size.empty()) {
+    const cv::Size sz = act::perception::parse_frame_size(camera_size, "--camera-size");  // checked at parse
+    o.cam.width = sz.width, o.cam.height = sz.height;
+  }
 
   try {
     // ---- validate everything before connecting to anything (the per-option checks ran at parse).
@@ -463,6 +499,13 @@ int main(int argc, char** argv) {
     }
     if (cameras && o.perception != "perfect")
       throw std::invalid_argument("--perception " + o.perception + ": with --cameras the skeleton comes from the cameras");
+    if (!camera_size.empty() || o.cam.fps > 0 || !o.cam.fourcc.empty()) {
+      const char* which = !camera_size.empty() ? "--camera-size" : o.cam.fps > 0 ? "--camera-fps" : "--camera-fourcc";
+      if (o.cam.cameras != "live" && o.cam.cameras.rfind("sbs:", 0) != 0)
+        throw std::invalid_argument(std::string(which) + ": only with live cameras (--cameras live or sbs:CAMERA), not " +
+                                    (cameras ? "--cameras " + o.cam.cameras : std::string("without --cameras")) +
+                                    (o.cam.cameras == "sim" ? " (the simulated camera's size is its rig's; --camera-rate sets its rate)" : ""));
+    }
     if (o.cam.cameras == "sim" && !o.cam.calib.empty())
       throw std::invalid_argument("--calib: the simulated camera has its own rig (docs/onboard.md); drop --calib");
     ob::OffboardParams sp;

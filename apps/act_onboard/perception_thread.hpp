@@ -300,14 +300,18 @@ class PerceptionThread {
         v.fourcc = o.fourcc;
         pc::StereoCaptureParams cp;
         cp.pairing.expected_size = calib.image_size;
+        std::unique_ptr<pc::StereoCapture> cap;
         if (o.cameras.rfind("sbs:", 0) == 0) {
-          source_ = pc::StereoCapture::open_side_by_side(pc::CameraSpec::parse(o.cameras.substr(4), "--cameras"), v, cp);
+          cap = pc::StereoCapture::open_side_by_side(pc::CameraSpec::parse(o.cameras.substr(4), "--cameras"), v, cp);
           source_name_ = "side_by_side";
         } else {
-          source_ = pc::StereoCapture::open_two(pc::CameraSpec::parse(o.left, "--left-camera"),
-                                                pc::CameraSpec::parse(o.right, "--right-camera"), v, cp);
+          cap = pc::StereoCapture::open_two(pc::CameraSpec::parse(o.left, "--left-camera"),
+                                            pc::CameraSpec::parse(o.right, "--right-camera"), v, cp);
           source_name_ = "two_cameras";
         }
+        camera_warnings_ = cap->warnings();  // requests a file / pipeline ignores (a refusal is an error)
+        for (const std::string& w : camera_warnings_) std::fprintf(stderr, "act_onboard: warning: %s\n", w.c_str());
+        source_ = std::move(cap);
         if (o.model.empty())
           throw std::invalid_argument("--model: live cameras need the OpenPose network (the stand-in detector needs the simulator's truth)");
       }
@@ -404,6 +408,7 @@ class PerceptionThread {
     const pc::StereoSourceStats ss = source_->stats();
     json j;
     j["source"] = source_name_;
+    j["camera_warnings"] = camera_warnings_;
     j["detector"] = detector_name_;
     j["pairs_taken"] = taken_;
     j["processed"] = processed_;
@@ -525,6 +530,7 @@ class PerceptionThread {
   SimCameraSource* sim_ = nullptr;
   bool recording_source_ = false;
   std::string source_name_, detector_name_;
+  std::vector<std::string> camera_warnings_;
   pc::StereoCamera camera_ = pc::StereoCamera::rectified(450, 450, 376, 240, 0.12, {752, 480});
   pc::Transform<double, pc::frame::B, pc::frame::C> T_BC_;
   pc::SkeletonPipelineParams pp_;

@@ -534,10 +534,83 @@ void video_capture_backends() {
   ACT_CHECK(ok >= 1 && bad == 0);  // the consumer may miss pairs (latest wins); those it gets are true pairs
   const auto s = cap->stats();
   ACT_CHECK(s.left.frames == n && s.right.frames == n);
+  // Format requests on files: ignored (a file has its own size and rate), said in the
+  // warnings; the frames are the file's.
+  VideoCaptureParams want;
+  want.width = 752, want.height = 480, want.fps = 25, want.fourcc = "GREY";
+  VideoCaptureBackend asked(CameraSpec::parse((d / "l.avi").string()), want);
+  ACT_CHECK(asked.warnings().size() == 1 && contains(asked.warnings()[0], "l.avi") && contains(asked.warnings()[0], "ignored"));
+  ACT_CHECK(asked.frame_size() == cv::Size(96, 64));
+  ACT_CHECK(asked.read(m, dev) == ReadStatus::ok && m.size() == cv::Size(96, 64));
+  ACT_CHECK(probe.warnings().empty());  // nothing asked, nothing said
+  auto cap2 = StereoCapture::open_two(CameraSpec::parse((d / "l.avi").string()), CameraSpec::parse((d / "r.avi").string()), want, p);
+  ACT_CHECK(cap2->warnings().size() == 2 && contains(cap2->warnings()[1], "r.avi"));
+  cap2.reset();
+  auto cap3 = StereoCapture::open_two(CameraSpec::parse((d / "l.avi").string()), CameraSpec::parse((d / "r.avi").string()), {}, p);
+  ACT_CHECK(cap3->warnings().empty());
+  cap3.reset();
+  // A device that cannot open fails before any request is made: the open error, not a refusal.
+  ACT_CHECK_THROWS(VideoCaptureBackend(CameraSpec::parse("/dev/act_no_such_camera"), want), ParseError, "cannot open");
   // An image sequence (CV_IMAGES): no device time.
   for (int i = 0; i < 3; ++i) cv::imwrite((d / ("seq_" + std::to_string(i) + ".png")).string(), image({16, 16}, CV_8UC1, i));
   VideoCaptureBackend seq(CameraSpec::parse((d / "seq_%d.png").string()));
   ACT_CHECK(seq.read(m, dev) == ReadStatus::ok && std::isnan(dev));
+}
+
+// ---- live cameras' format requests (VideoCaptureParams): parsing, validation, the readback --
+// No camera on this machine: the V4L2 set()/get() calls are not exercised here; the
+// comparison of what was asked with what a device reports, and its messages, are.
+void capture_requests() {
+  ACT_CHECK(parse_frame_size("752x480") == cv::Size(752, 480));
+  ACT_CHECK(parse_frame_size("1280X720") == cv::Size(1280, 720));
+  for (const char* bad : {"", "752", "x480", "752x", "0x480", "752x0", "-752x480", "752x480x3", "752 x 480", "99999x480", "16385x2", "axb"})
+    ACT_CHECK_THROWS(parse_frame_size(bad, "--camera-size"), InvalidParameter, "--camera-size");
+  ACT_CHECK(contains(error_of([] { parse_frame_size("752", "--camera-size"); }), "got '752'"));
+  ACT_CHECK(fourcc_text(cv::VideoWriter::fourcc('Y', 'U', 'Y', 'V')) == "YUYV");
+  ACT_CHECK(fourcc_text(cv::VideoWriter::fourcc('G', 'R', 'E', 'Y')) == "GREY");
+  ACT_CHECK(fourcc_text(0).empty() && fourcc_text(std::nan("")).empty() && fourcc_text(1.0).empty());
+  VideoCaptureParams v;
+  v.fourcc = std::string("GR\x01Y");
+  ACT_CHECK_THROWS(v.validate(), InvalidParameter, "printable");
+  v = {};
+  v.fps = -1;
+  ACT_CHECK_THROWS(v.validate(), InvalidParameter, "fps");
+  v = {};
+  ACT_CHECK(!v.any_format_request());
+  v.width = 752, v.height = 480, v.fps = 25, v.fourcc = "GREY";
+  ACT_CHECK(v.any_format_request());
+  v.validate();
+  // All honoured (the rate within 1 %: drivers report 1 / frame interval).
+  CaptureReadback got;
+  got.width = 752, got.height = 480, got.fps = 25.0001, got.fourcc = "GREY";
+  const std::string cam = "V4L2 camera 0 (/dev/video0)";
+  ACT_CHECK(refused_requests(cam, v, got).empty());
+  ACT_CHECK(refused_requests(cam, VideoCaptureParams{}, CaptureReadback{}).empty());  // nothing asked
+  // What a device does instead: nearest size, another rate, another format, a failed set().
+  got.width = 640, got.height = 480, got.fps = 30, got.fourcc = "YUYV";
+  std::vector<std::string> r = refused_requests(cam, v, got);
+  ACT_CHECK(r.size() == 3);
+  if (r.size() == 3) {
+    ACT_CHECK(r[0] == cam + ": the camera refuses pixel format (fourcc) GREY: it gives YUYV");
+    ACT_CHECK(r[1] == cam + ": the camera refuses width 752 px: it gives 640 px");
+    ACT_CHECK(r[2] == cam + ": the camera refuses frame rate 25 fps: it gives 30 fps");
+  }
+  got = {};
+  got.width = 752, got.height = 480, got.fps = 25, got.fourcc = "";  // format unknown after the request
+  got.fourcc_set = false;
+  r = refused_requests(cam, v, got);
+  ACT_CHECK(r.size() == 1 && !r.empty() && r[0] == cam + ": the camera refuses pixel format (fourcc) GREY (set() failed): it gives an unknown value");
+  got = {};
+  got.width = 752, got.height = 480, got.fps = 24.9, got.fourcc = "GREY";  // 0.4 %: honoured
+  ACT_CHECK(refused_requests(cam, v, got).empty());
+  got.fps = 24.7;  // 1.2 %: not
+  ACT_CHECK(refused_requests(cam, v, got).size() == 1);
+  // Only what was asked is compared: a width alone.
+  VideoCaptureParams w;
+  w.width = 1280;
+  got = {};
+  got.width = 1280, got.height = 720, got.fps = 60, got.fourcc = "MJPG";
+  ACT_CHECK(refused_requests(cam, w, got).empty());
 }
 
 // ---- recording and replay ---------------------------------------------------------------------
@@ -831,6 +904,7 @@ int main() {
   close_bounded();
   side_by_side();
   video_capture_backends();
+  capture_requests();
   record_then_replay();
   recorder_failures();
   broken_recordings();

@@ -35,6 +35,8 @@
 #include <opencv2/videoio/registry.hpp>
 
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <limits>
 #include <string>
@@ -77,6 +79,8 @@ class CameraBackend {
   virtual cv::Size frame_size() const noexcept { return {}; }
   /// For messages: the device, pipeline or file.
   virtual const std::string& name() const noexcept = 0;
+  /// What the open noted without failing (requests ignored or refused; VideoCaptureParams).
+  virtual std::vector<std::string> warnings() const { return {}; }
 };
 
 /// Whether this OpenCV was built with GStreamer (cv::getBuildInformation(): "GStreamer: YES").
@@ -127,22 +131,97 @@ struct CameraSpec {
   }
 };
 
-/// Requests made to a device at open (0 / empty: the device's default). A GStreamer
-/// pipeline says these in its caps instead; video files ignore them.
+/// Requests made to a device at open (0 / empty: the device's default), applied to V4L2
+/// devices with cv::VideoCapture::set after opening, in the order V4L2 wants them (pixel
+/// format, size, then rate: a format has its own sizes, a size its own rates), and read back
+/// with get(). A property the device refuses (set() fails, or get() gives another value; the
+/// rate within 1 %) is an act::ParseError naming the camera, the property, what was asked and
+/// what it gives, or with `strict` off a warning in VideoCaptureBackend::warnings() (the
+/// camera runs with what it gives). A GStreamer pipeline says these in its caps
+/// (`video/x-raw,width=752,height=480,framerate=25/1,format=GRAY8`); video files and image
+/// sequences have their own: for those the requests are ignored, with a warning.
+/// Live cameras are untested on hardware in this project (no camera on the build machine):
+/// what is tested is the parsing, the validation, the readback comparison and its messages.
 struct VideoCaptureParams {
   int width = 0, height = 0;  ///< px; the paper's cameras: 752 x 480
   double fps = 0;             ///< frames per second; the paper: 25
-  std::string fourcc;         ///< pixel format, 4 characters ("GREY", "YUYV", "MJPG")
+  std::string fourcc;         ///< pixel format, 4 printable characters ("GREY", "YUYV", "MJPG")
   int buffer_size = 1;        ///< driver queue length (CAP_PROP_BUFFERSIZE); 1: the latest frame, 0: default
+  bool strict = true;         ///< a refused request is an error (false: a warning)
 
   void validate() const {
     if (width < 0 || width > 16384) throw InvalidParameter("VideoCaptureParams.width", "in 0..16384 px (0: default)");
     if (height < 0 || height > 16384) throw InvalidParameter("VideoCaptureParams.height", "in 0..16384 px (0: default)");
     if (!(fps >= 0 && fps <= 1000)) throw InvalidParameter("VideoCaptureParams.fps", "in 0..1000 (0: default)");
     if (!fourcc.empty() && fourcc.size() != 4) throw InvalidParameter("VideoCaptureParams.fourcc", "4 characters, e.g. YUYV");
+    for (char c : fourcc)
+      if (c < 0x20 || c > 0x7e) throw InvalidParameter("VideoCaptureParams.fourcc", "printable ASCII characters, e.g. YUYV");
     if (buffer_size < 0 || buffer_size > 32) throw InvalidParameter("VideoCaptureParams.buffer_size", "in 0..32 (0: default)");
   }
+  /// Whether any of size, rate or pixel format is asked for.
+  bool any_format_request() const noexcept { return width > 0 || height > 0 || fps > 0 || !fourcc.empty(); }
 };
+
+/// "WxH" (e.g. "752x480", positive integers up to 16384) as a size; act::InvalidParameter
+/// naming `field` otherwise.
+inline cv::Size parse_frame_size(const std::string& text, const std::string& field = "size") {
+  const std::size_t x = text.find_first_of("xX");
+  const auto number = [&](const std::string& t) {
+    if (t.empty() || t.size() > 5 || t.find_first_not_of("0123456789") != std::string::npos) return -1;
+    return std::stoi(t);
+  };
+  const int w = x == std::string::npos ? -1 : number(text.substr(0, x));
+  const int h = x == std::string::npos ? -1 : number(text.substr(x + 1));
+  if (w < 1 || h < 1 || w > 16384 || h > 16384)
+    throw InvalidParameter(field, "expects WIDTHxHEIGHT in px, each 1..16384 (e.g. 752x480), got '" + text + "'");
+  return {w, h};
+}
+
+/// The four characters of a CAP_PROP_FOURCC value ("" for 0 or a non-printable code).
+inline std::string fourcc_text(double code) {
+  if (!(code > 0) || !(code < 4294967296.0)) return {};
+  const auto c = static_cast<std::uint32_t>(code);
+  std::string s(4, ' ');
+  for (int i = 0; i < 4; ++i) {
+    s[static_cast<std::size_t>(i)] = static_cast<char>((c >> (8 * i)) & 0xff);
+    if (s[static_cast<std::size_t>(i)] < 0x20 || s[static_cast<std::size_t>(i)] > 0x7e) return {};
+  }
+  return s;
+}
+
+/// What a device says it gives after the requests (cv::VideoCapture::get), and which set()
+/// calls it accepted.
+struct CaptureReadback {
+  int width = 0, height = 0;
+  double fps = 0;
+  std::string fourcc;  ///< "" when unknown
+  bool width_set = true, height_set = true, fps_set = true, fourcc_set = true;
+};
+
+/// The requests of `asked` that `got` does not honour, one message each naming the camera,
+/// the property, what was asked and what the device gives (empty: all honoured).
+inline std::vector<std::string> refused_requests(const std::string& camera, const VideoCaptureParams& asked,
+                                                 const CaptureReadback& got) {
+  std::vector<std::string> out;
+  const auto refused = [&](const char* prop, const std::string& want, const std::string& gives, bool set_ok) {
+    out.push_back(camera + ": the camera refuses " + prop + " " + want + (set_ok ? "" : " (set() failed)") + ": it gives " +
+                  (gives.empty() ? std::string("an unknown value") : gives));
+  };
+  const auto num = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%g", v);
+    return std::string(b);
+  };
+  if (!asked.fourcc.empty() && (!got.fourcc_set || got.fourcc != asked.fourcc))
+    refused("pixel format (fourcc)", asked.fourcc, got.fourcc, got.fourcc_set);
+  if (asked.width > 0 && (!got.width_set || got.width != asked.width))
+    refused("width", std::to_string(asked.width) + " px", got.width > 0 ? std::to_string(got.width) + " px" : "", got.width_set);
+  if (asked.height > 0 && (!got.height_set || got.height != asked.height))
+    refused("height", std::to_string(asked.height) + " px", got.height > 0 ? std::to_string(got.height) + " px" : "", got.height_set);
+  if (asked.fps > 0 && (!got.fps_set || !(std::abs(got.fps - asked.fps) <= 0.01 * asked.fps)))
+    refused("frame rate", num(asked.fps) + " fps", got.fps > 0 ? num(got.fps) + " fps" : "", got.fps_set);
+  return out;
+}
 
 /// A camera through cv::VideoCapture.
 class VideoCaptureBackend final : public CameraBackend {
@@ -158,12 +237,27 @@ class VideoCaptureBackend final : public CameraBackend {
     if (spec_.kind == CameraSpec::Kind::file && spec_.text.find('%') == std::string::npos &&
         !std::filesystem::is_regular_file(spec_.text))
       throw ParseError(spec_.text, 0, "no such video file (nor a device /dev/..., an index or gst:PIPELINE)");
+    if (params_.any_format_request() && !is_v4l2())
+      warnings_.push_back(name_ + ": the size / frame rate / pixel format requests are ignored: " +
+                          (spec_.kind == CameraSpec::Kind::gstreamer
+                               ? "a GStreamer pipeline says them in its caps (video/x-raw,width=W,height=H,framerate=N/1,format=F)"
+                               : "a video file or image sequence has its own"));
     if (!open())
       throw ParseError(name_, 0, std::string("cannot open") +
                                      (spec_.kind == CameraSpec::Kind::gstreamer
                                           ? " (the pipeline must parse and end in appsink; GST_DEBUG=3 shows why not)"
                                           : spec_.kind == CameraSpec::Kind::file ? " as a video or image sequence"
                                                                                   : " (no such device, busy, or no permission)"));
+    if (is_v4l2()) {
+      std::vector<std::string> refused = refused_requests(name_, params_, applied_);
+      if (!refused.empty() && params_.strict) {
+        std::string msg;
+        for (const std::string& r : refused) msg += (msg.empty() ? "" : "; ") + r.substr(name_.size() + 2);
+        throw ParseError(name_, 0, msg + " (v4l2-ctl --device " + spec_.text +
+                                       " --list-formats-ext lists what it can; 0 / no option: its default)");
+      }
+      for (std::string& r : refused) warnings_.push_back(std::move(r));
+    }
     const std::string backend = cap_.getBackendName();
     has_device_time_ = backend == "V4L2" || backend == "FFMPEG" || backend == "GSTREAMER";
     size_ = cv::Size(static_cast<int>(cap_.get(cv::CAP_PROP_FRAME_WIDTH)), static_cast<int>(cap_.get(cv::CAP_PROP_FRAME_HEIGHT)));
@@ -189,7 +283,14 @@ class VideoCaptureBackend final : public CameraBackend {
     if (spec_.kind == CameraSpec::Kind::file) return false;
     try {
       cap_.release();
-      return open();
+      if (!open()) return false;
+      // A device that came back with other settings (another camera on the same path) is
+      // not the one the calibration is for: with strict requests it stays disconnected.
+      if (is_v4l2() && params_.strict && !refused_requests(name_, params_, applied_).empty()) {
+        cap_.release();
+        return false;
+      }
+      return true;
     } catch (...) {
       return false;
     }
@@ -200,33 +301,46 @@ class VideoCaptureBackend final : public CameraBackend {
   /// OpenCV's name of the backend in use ("V4L2", "FFMPEG", "GSTREAMER", "CV_IMAGES").
   std::string backend_name() const { return cap_.getBackendName(); }
   bool has_device_time() const noexcept { return has_device_time_; }
+  /// Requests ignored (files, pipelines) or, with VideoCaptureParams::strict off, refused.
+  std::vector<std::string> warnings() const override { return warnings_; }
+  /// What the device said it gives after the requests (V4L2 only; all zero otherwise).
+  const CaptureReadback& readback() const noexcept { return applied_; }
 
  private:
+  bool is_v4l2() const noexcept {
+    return spec_.kind == CameraSpec::Kind::v4l2_index || spec_.kind == CameraSpec::Kind::v4l2_path;
+  }
+
+  /// Opens the device; V4L2: then applies the requests and reads them back into applied_
+  /// (the caller compares; a reopen after a disconnect applies them again).
   bool open() {
-    std::vector<int> props;
-    props.reserve(8);
-    const auto want = [&](int prop, int value) {
-      props.push_back(prop);
-      props.push_back(value);
-    };
-    if (spec_.kind == CameraSpec::Kind::v4l2_index || spec_.kind == CameraSpec::Kind::v4l2_path) {
-      if (params_.width > 0) want(cv::CAP_PROP_FRAME_WIDTH, params_.width);
-      if (params_.height > 0) want(cv::CAP_PROP_FRAME_HEIGHT, params_.height);
-      if (params_.fps > 0) want(cv::CAP_PROP_FPS, static_cast<int>(std::lround(params_.fps)));
-      if (!params_.fourcc.empty())
-        want(cv::CAP_PROP_FOURCC, cv::VideoWriter::fourcc(params_.fourcc[0], params_.fourcc[1], params_.fourcc[2], params_.fourcc[3]));
-    }
     switch (spec_.kind) {
-      case CameraSpec::Kind::v4l2_index: cap_.open(spec_.index, cv::CAP_V4L2, props); break;
-      case CameraSpec::Kind::v4l2_path: cap_.open(spec_.text, cv::CAP_V4L2, props); break;
+      case CameraSpec::Kind::v4l2_index: cap_.open(spec_.index, cv::CAP_V4L2); break;
+      case CameraSpec::Kind::v4l2_path: cap_.open(spec_.text, cv::CAP_V4L2); break;
       case CameraSpec::Kind::gstreamer: cap_.open(spec_.text, cv::CAP_GSTREAMER); break;
       case CameraSpec::Kind::file:  // a printf pattern is an image sequence (FFMPEG would read it too, with made-up times)
         cap_.open(spec_.text, spec_.text.find('%') != std::string::npos ? cv::CAP_IMAGES : cv::CAP_ANY);
         break;
     }
-    if (cap_.isOpened() && params_.buffer_size > 0 && spec_.kind != CameraSpec::Kind::file)
-      cap_.set(cv::CAP_PROP_BUFFERSIZE, params_.buffer_size);  // not every backend supports it
-    return cap_.isOpened();
+    if (!cap_.isOpened()) return false;
+    if (is_v4l2()) {
+      CaptureReadback& a = applied_;
+      a = {};
+      const VideoCaptureParams& v = params_;
+      if (!v.fourcc.empty())
+        a.fourcc_set = cap_.set(cv::CAP_PROP_FOURCC, cv::VideoWriter::fourcc(v.fourcc[0], v.fourcc[1], v.fourcc[2], v.fourcc[3]));
+      if (v.width > 0) a.width_set = cap_.set(cv::CAP_PROP_FRAME_WIDTH, v.width);
+      if (v.height > 0) a.height_set = cap_.set(cv::CAP_PROP_FRAME_HEIGHT, v.height);
+      if (v.fps > 0) a.fps_set = cap_.set(cv::CAP_PROP_FPS, v.fps);
+      a.fourcc = fourcc_text(cap_.get(cv::CAP_PROP_FOURCC));
+      a.width = static_cast<int>(cap_.get(cv::CAP_PROP_FRAME_WIDTH));
+      a.height = static_cast<int>(cap_.get(cv::CAP_PROP_FRAME_HEIGHT));
+      a.fps = cap_.get(cv::CAP_PROP_FPS);
+      if (params_.buffer_size > 0) cap_.set(cv::CAP_PROP_BUFFERSIZE, params_.buffer_size);  // not every driver supports it
+    } else if (spec_.kind == CameraSpec::Kind::gstreamer && params_.buffer_size > 0) {
+      cap_.set(cv::CAP_PROP_BUFFERSIZE, params_.buffer_size);
+    }
+    return true;
   }
 
   CameraSpec spec_;
@@ -235,6 +349,8 @@ class VideoCaptureBackend final : public CameraBackend {
   cv::VideoCapture cap_;
   bool has_device_time_ = false;
   cv::Size size_;
+  CaptureReadback applied_;
+  std::vector<std::string> warnings_;
 };
 
 }  // namespace act::perception

@@ -67,6 +67,8 @@ class StereoCapture final : public StereoSource {
     if (a.area() > 0 && b.area() > 0 && a != b)
       throw ParseError(right->name(), 0, "gives " + text(b) + " frames but the left camera " + left->name() + " gives " + text(a) +
                                              ": a stereo pair needs equal sizes");
+    for (const CameraBackend* c : {left.get(), right.get()})
+      for (std::string& w : c->warnings()) warnings_.push_back(std::move(w));
     start({std::shared_ptr<CameraBackend>(std::move(left)), std::shared_ptr<CameraBackend>(std::move(right))}, false);
   }
 
@@ -78,6 +80,7 @@ class StereoCapture final : public StereoSource {
     if (!both) throw InvalidParameter("StereoCapture", "null camera backend");
     if (both->frame_size().width % 2 != 0)
       throw ParseError(both->name(), 0, "gives " + text(both->frame_size()) + " frames: a side-by-side stereo frame needs an even width");
+    warnings_ = both->warnings();
     start({std::shared_ptr<CameraBackend>(std::move(both))}, true);
   }
 
@@ -100,6 +103,9 @@ class StereoCapture final : public StereoSource {
   StereoCapture& operator=(const StereoCapture&) = delete;
 
   const StereoCaptureParams& params() const noexcept { return sh_->p; }
+  /// What the cameras noted at open without failing (VideoCaptureParams requests ignored by
+  /// files and pipelines, or refused by a device with strict off): for the user's log.
+  const std::vector<std::string>& warnings() const noexcept { return warnings_; }
 
   PairResult latest_pair(StereoFrame& out, double timeout_s) noexcept override {
     Shared& s = *sh_;
@@ -301,6 +307,7 @@ class StereoCapture final : public StereoSource {
   }
 
   std::shared_ptr<Shared> sh_;
+  std::vector<std::string> warnings_;
   std::vector<std::shared_ptr<CameraBackend>> backends_;
   std::vector<std::thread> threads_;
   int detached_ = 0;
