@@ -5,6 +5,9 @@
 #include <act/onboard/clock_sync.hpp>
 
 #include <cstdint>
+#include <cstdio>
+#include <string>
+#include <utility>
 #include <random>
 
 #include "alloc_counter.hpp"
@@ -278,6 +281,91 @@ int main() {
     ACT_CHECK(to_string(ClockSyncStatus::timesync) == "timesync");
     ACT_CHECK(to_string(ClockSyncUpdate::epoch_aligned) == "epoch_aligned");
     ACT_CHECK(to_string(ClockResetReason::time_went_backwards) == "time_went_backwards");
+  }
+
+  // ---- reboots the backstep cannot see (review of issue 12).
+  // Stamps at 50 Hz with 3 ms latency from our t0 for `seconds`, of an autopilot `ap`, no TIMESYNC.
+  const auto stamps = [](ClockSync& cs, const Autopilot& a, double t0, double seconds, double latency = 3e-3) {
+    ClockSyncUpdate last = ClockSyncUpdate::accepted;
+    int resets_seen = 0;
+    double reset_at = -1;
+    for (int k = 0; t0 + 0.02 * k < t0 + seconds; ++k) {
+      const double t = t0 + 0.02 * k;
+      const double a_s = std::floor(a.a(t) * 1000.0) / 1000.0;
+      last = cs.on_stamped(static_cast<std::uint32_t>(std::llround(a_s * 1000.0)), a.t_of(a_s) + latency);
+      if (last == ClockSyncUpdate::reset && resets_seen++ == 0) reset_at = t;
+    }
+    return std::pair<int, double>(resets_seen, reset_at);
+  };
+  // (a) A reboot within 1 s of uptime (fallback): up 0.8 s, back 2.2 s later; the new stamps
+  // step back 0.8 s only (under reboot_backstep_s), but arrive 3 s later than the envelope says:
+  // envelope_jump after envelope_jump_hold_s, and the map follows the new boot.
+  {
+    ClockSync cs;
+    const Autopilot first{100.0, 0}, second{103.0, 0};
+    stamps(cs, first, 100.0, 0.8);
+    ACT_CHECK(cs.status() == ClockSyncStatus::fallback && map_error(cs, first, 100.8) < 5e-3);
+    const auto [n, at] = stamps(cs, second, 103.0, 3.0);
+    std::printf("reboot at 0.8 s of uptime: %d reset(s) (%s), %.2f s after the first new stamp; map error %.4f s\n", n,
+                std::string(to_string(cs.reset_reason())).c_str(), at - 103.0, map_error(cs, second, 106.0));
+    ACT_CHECK(n == 1 && cs.reset_reason() == ClockResetReason::envelope_jump);
+    ACT_CHECK(at >= 103.0 + 1.0 && at <= 103.0 + 1.1);  // the hold, then the next stamp
+    ACT_CHECK(map_error(cs, second, 106.0) < 5e-3);
+  }
+  // (b) A reboot after 30 days of uptime (> 2^31 ms): 0 - 30 days is +19.7 days to serial-number
+  // arithmetic, further ahead than our clock went: time_jumped_forward at the first new stamp;
+  // with TIMESYNC, which then finds the new boot again.
+  {
+    std::mt19937_64 rng(11);
+    ClockSync cs;
+    const double up = 30 * 86400.0;
+    const Autopilot first{150.0 - up, 0};
+    double t = run(cs, first, Delays{}, 150.0, 5, rng);
+    ACT_CHECK(cs.status() == ClockSyncStatus::timesync && map_error(cs, first, t) < 1e-3);
+    const Autopilot second{t + 2.0 - 0.5, 0};  // rebooted: a = 0.5 s at our t + 2
+    ACT_CHECK(cs.on_stamped(500, t + 2.003) == ClockSyncUpdate::reset);
+    ACT_CHECK(cs.reset_reason() == ClockResetReason::time_jumped_forward);
+    t = run(cs, second, Delays{}, t + 2.02, 5, rng);
+    ACT_CHECK(cs.status() == ClockSyncStatus::timesync && cs.stats().resets == 1);
+    ACT_CHECK(map_error(cs, second, t) < 1e-3);
+    // The same without TIMESYNC (fallback).
+    ClockSync fb;
+    stamps(fb, first, 150.0, 2.0);
+    ACT_CHECK(fb.on_stamped(500, 154.003) == ClockSyncUpdate::reset);
+    ACT_CHECK(fb.reset_reason() == ClockResetReason::time_jumped_forward);
+    const Autopilot second_fb{154.0 - 0.5, 0};
+    stamps(fb, second_fb, 154.02, 2.0);
+    ACT_CHECK(fb.stats().resets == 1 && map_error(fb, second_fb, 156.0) < 5e-3);
+  }
+  // (c) A reboot during a link outage longer than the envelope's window (fallback): stamps up
+  // to 20 s of uptime, 30 s of silence, the new boot's stamps resume at 25 s of uptime (ahead
+  // of the old newest by less than our clock went): envelope_jump against the envelope kept
+  // from before the outage.
+  {
+    ClockSync cs;
+    const Autopilot first{100.0, 0}, second{125.0, 0};
+    stamps(cs, first, 100.0, 20.0);
+    const auto [n, at] = stamps(cs, second, 150.0, 3.0);
+    ACT_CHECK(n == 1 && cs.reset_reason() == ClockResetReason::envelope_jump && at <= 151.1);
+    ACT_CHECK(map_error(cs, second, 153.0) < 5e-3);
+  }
+  // (d) Not reboots: a burst of late stamps shorter than the hold (0.6 s at 0.9 s latency), a
+  // sustained latency under max_latency_s (0.3 s for 5 s), a stamp 0.9 s late followed by a
+  // fresh one (its step ahead is the latencies' difference), an outage without a reboot.
+  {
+    ClockSync cs;
+    const Autopilot a{100.0, 0};
+    stamps(cs, a, 100.0, 5.0);
+    ACT_CHECK(stamps(cs, a, 105.0, 0.6, 0.9).first == 0);
+    ACT_CHECK(stamps(cs, a, 105.6, 5.0).first == 0);
+    ACT_CHECK(stamps(cs, a, 110.6, 5.0, 0.3).first == 0);
+    ACT_CHECK(cs.on_stamped(15700, a.t_of(15.7) + 0.9) == ClockSyncUpdate::accepted);  // 0.9 s late
+    ACT_CHECK(cs.on_stamped(16620, a.t_of(16.62) + 0.003) == ClockSyncUpdate::accepted);  // 0.92 s ahead 23 ms later
+    ACT_CHECK(stamps(cs, a, 116.64, 2.0).first == 0);
+    ACT_CHECK(stamps(cs, a, 150.0, 3.0).first == 0);  // 31 s of silence, the same boot
+    ACT_CHECK(cs.stats().resets == 0 && map_error(cs, a, 153.0) < 5e-3);
+    ACT_CHECK(to_string(ClockResetReason::envelope_jump) == "envelope_jump");
+    ACT_CHECK(to_string(ClockResetReason::time_jumped_forward) == "time_jumped_forward");
   }
 
   // ---- no allocation per message.

@@ -27,10 +27,18 @@
 // Autopilot time: time_boot_ms is unwrapped (it wraps after 2^32 ms = 49.7 days) by serial-
 // number arithmetic against the newest stamp, so stamps a little out of order map correctly
 // and a wrap continues the count; when TIMESYNC is known the wrap count is chosen to agree
-// with tc1 (an autopilot up for more than 49.7 days). A stamp more than reboot_backstep_s
-// before the newest one is a reboot: everything is reset with ResetReason::time_went_backwards
-// (the owner drops what it kept in the old clock, e.g. the pose history); so is a run of
-// max_jump_replies TIMESYNC replies that disagree with the estimate by > max_offset_jump_s.
+// with tc1 (an autopilot up for more than 49.7 days). A reboot resets everything (the owner
+// drops what it kept in the old clock, e.g. the pose history), detected three ways:
+//  - time_went_backwards: a stamp more than reboot_backstep_s before the newest one;
+//  - time_jumped_forward: a stamp further after the newest one than our clock advanced since
+//    it came (plus max_latency_s + reboot_backstep_s): what a reboot after more than 2^31 ms
+//    (24.8 days) of uptime looks like to serial-number arithmetic (0 - 30 days is +19.7 days);
+//  - envelope_jump: outside TIMESYNC, every stamp for envelope_jump_hold_s (and at least 3)
+//    arriving more than max_latency_s later than the envelope says: the boot moved later, a
+//    reboot too early in the old boot (within reboot_backstep_s of uptime) to step back far
+//    enough. The new anchor is the new stamps' envelope. Under TIMESYNC the replies' own
+//    offset_jump does it: a run of max_jump_replies replies that disagree with the estimate by
+//    > max_offset_jump_s. Not seen: a reboot whose boot moved by less than max_latency_s.
 // A TIMESYNC offset later than the envelope by more than consistency_tolerance_s is impossible
 // for the clock of the stamps (messages would arrive before they were sent), and one earlier by
 // more than max_latency_s implausible (tc1 in UNIX time, another clock): it is not used (status
@@ -115,12 +123,16 @@ enum class ClockResetReason : std::uint8_t {
   none,
   time_went_backwards,  ///< a stamp > reboot_backstep_s before the newest: the autopilot rebooted
   offset_jump,          ///< max_jump_replies TIMESYNC replies in a row far from the estimate
+  time_jumped_forward,  ///< a stamp further ahead than our clock went: a reboot after > 24.8 days of uptime
+  envelope_jump,        ///< stamps persistently later than the envelope (fallback): the boot moved, a reboot
 };
 constexpr std::string_view to_string(ClockResetReason r) noexcept {
   switch (r) {
     case ClockResetReason::none: return "none";
     case ClockResetReason::time_went_backwards: return "time_went_backwards";
     case ClockResetReason::offset_jump: return "offset_jump";
+    case ClockResetReason::time_jumped_forward: return "time_jumped_forward";
+    case ClockResetReason::envelope_jump: return "envelope_jump";
   }
   return "unknown";
 }
@@ -141,6 +153,7 @@ struct ClockSyncParams {
   double fallback_window_s = 10;      ///< s, window of the lower envelope (on our clock)
   double fallback_latency_s = 0;      ///< s, known minimum latency subtracted from the envelope (0: unknown)
   double reboot_backstep_s = 1;       ///< s, a stamp this far before the newest one: reboot
+  double envelope_jump_hold_s = 1;    ///< s, stamps later than the envelope by > max_latency_s this long: reboot
 
   void validate() const {
     auto pos = [](double v, const char* f) {
@@ -160,6 +173,7 @@ struct ClockSyncParams {
     if (!(fallback_latency_s >= 0) || !std::isfinite(fallback_latency_s))
       throw InvalidParameter("fallback_latency_s", "must be finite and >= 0");
     pos(reboot_backstep_s, "reboot_backstep_s");
+    pos(envelope_jump_hold_s, "envelope_jump_hold_s");
   }
 };
 
@@ -256,8 +270,18 @@ class ClockSync {
     ClockSyncUpdate result = ClockSyncUpdate::accepted;
     if (have_stamp_) {
       const std::int64_t d = serial_delta(time_boot_ms);
+      // How far the autopilot's clock may have gone since the newest stamp: as far as ours
+      // (with the drift), plus what that stamp's latency and this one's can differ by.
+      const double ahead_max =
+          (t_recv - newest_recv_t_) * (1 + p_.max_drift) + p_.max_latency_s + p_.reboot_backstep_s;
       if (static_cast<double>(d) < -p_.reboot_backstep_s * 1000.0) {
         reset(ClockResetReason::time_went_backwards);
+        result = ClockSyncUpdate::reset;
+      } else if (static_cast<double>(d) * 1e-3 > ahead_max) {
+        reset(ClockResetReason::time_jumped_forward);
+        result = ClockSyncUpdate::reset;
+      } else if (envelope_jumped(time_boot_ms, t_recv)) {
+        reset(ClockResetReason::envelope_jump);
         result = ClockSyncUpdate::reset;
       } else if (d > 0) {
         if (time_boot_ms < newest_raw_) {
@@ -266,6 +290,7 @@ class ClockSync {
         }
         newest_ms_ += d;
         newest_raw_ = time_boot_ms;
+        newest_recv_t_ = t_recv;
       }
     }
     if (!have_stamp_) {
@@ -274,10 +299,12 @@ class ClockSync {
           ts_map_.valid ? std::max<std::int64_t>(0, wraps_between(ts_map_.to_autopilot(t_recv), time_boot_ms * 1e-3)) : 0;
       newest_ms_ = static_cast<std::int64_t>(time_boot_ms) + k * wrap_ms;
       newest_raw_ = time_boot_ms;
+      newest_recv_t_ = t_recv;
       have_stamp_ = true;
     }
     ++stats_.stamps;
     add_envelope(t_recv - autopilot_time(time_boot_ms), t_recv);
+    if (!(jump_count_ > 0) && envelope_valid(t_recv)) envelope_ref_ = envelope(t_recv);
     return result;
   }
 
@@ -349,8 +376,22 @@ class ClockSync {
     return d >= 0x80000000u ? static_cast<std::int64_t>(d) - wrap_ms : static_cast<std::int64_t>(d);
   }
 
+  // The envelope_jump rule (fallback only; TIMESYNC has its own): is this stamp one more of a
+  // run, envelope_jump_hold_s long and at least 3 stamps, each later than the envelope known
+  // before the run (envelope_ref_, kept through a link outage) by more than max_latency_s?
+  bool envelope_jumped(std::uint32_t time_boot_ms, double t_recv) noexcept {
+    const double value = t_recv - autopilot_time(time_boot_ms);
+    if (status() == ClockSyncStatus::timesync || !std::isfinite(envelope_ref_) || !(value > envelope_ref_ + p_.max_latency_s)) {
+      jump_count_ = 0;
+      return false;
+    }
+    if (jump_count_++ == 0) jump_since_ = t_recv;
+    return jump_count_ >= 3 && t_recv - jump_since_ >= p_.envelope_jump_hold_s;
+  }
+
   void reset(ClockResetReason why) noexcept {
     reset_reason_ = why;
+    newest_recv_t_ = 0;
     ++stats_.resets;
     have_stamp_ = false;
     newest_ms_ = 0;
@@ -413,6 +454,8 @@ class ClockSync {
   double bucket_len() const noexcept { return p_.fallback_window_s / buckets; }
   void clear_envelope() noexcept {
     for (auto& b : bucket_) b = Bucket{};
+    envelope_ref_ = std::numeric_limits<double>::quiet_NaN();
+    jump_count_ = 0;
   }
   void add_envelope(double value, double t) noexcept {
     if (!std::isfinite(value)) return;
@@ -451,6 +494,10 @@ class ClockSync {
   bool have_stamp_ = false;
   std::int64_t newest_ms_ = 0;
   std::uint32_t newest_raw_ = 0;
+  double newest_recv_t_ = 0;  ///< our time the newest stamp came
+  double envelope_ref_ = std::numeric_limits<double>::quiet_NaN();  ///< the envelope before a run of late stamps
+  int jump_count_ = 0;        ///< stamps of the current run later than envelope_ref_ + max_latency_s
+  double jump_since_ = 0;     ///< our time the run began
   std::array<Bucket, buckets> bucket_{};
   double last_t_ = -std::numeric_limits<double>::infinity();
   ClockResetReason reset_reason_ = ClockResetReason::none;
