@@ -10,6 +10,13 @@
 // the hook the onboard app's link thread calls with each vehicle pose (any thread; a
 // fixed-capacity ring, dropped and counted when full). A write that fails (disk full) stops
 // the recording; error() says which file and why, record() returns writer_failed.
+//
+// Allocation: record() and record_pose() allocate nothing after the first queue_pairs pairs
+// of a size. The writer thread builds no std::string per pair either: every file name is
+// made at construction (the CSVs) or formatted into a buffer reserved then (the images), and
+// the error message of a failure is built inside fail()'s own try (a failure that cannot
+// allocate its message still stops the recording: stats().failed, error() empty). What
+// cv::imwrite allocates to encode a PNG is OpenCV's.
 #pragma once
 
 #include <act/core/error.hpp>
@@ -19,6 +26,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include <algorithm>
 #include <condition_variable>
 #include <cstdio>
 #include <filesystem>
@@ -95,6 +103,13 @@ class StereoRecorder {
       slots_.resize(static_cast<std::size_t>(p_.queue_pairs));
       pose_ring_.resize(static_cast<std::size_t>(p_.pose_queue));
       png_params_ = {cv::IMWRITE_PNG_COMPRESSION, p_.png_compression};
+      ts_file_ = (dir_ / recording::kTimestamps).string();
+      poses_file_ = (dir_ / recording::kPoses).string();
+      for (int k = 0; k < 2; ++k) {
+        image_prefix_[k] = (dir_ / (k == 0 ? recording::kLeftDir : recording::kRightDir)).string();
+        image_prefix_[k] += static_cast<char>(std::filesystem::path::preferred_separator);
+      }
+      image_file_.reserve(std::max(image_prefix_[0].size(), image_prefix_[1].size()) + 32);
       writer_ = std::thread([this] { write_loop(); });
     } catch (...) {
       for (std::FILE* f : {ts_, poses_})
@@ -198,7 +213,7 @@ class StereoRecorder {
     if (writer_.joinable()) writer_.join();
     for (std::FILE** f : {&ts_, &poses_})
       if (*f) {
-        if (std::fclose(*f) != 0) fail("closing a CSV file of " + dir_.string());
+        if (std::fclose(*f) != 0) fail(f == &ts_ ? ts_file_.c_str() : poses_file_.c_str(), "cannot close (the last write failed)");
         *f = nullptr;
       }
   }
@@ -219,12 +234,19 @@ class StereoRecorder {
     return f;
   }
 
-  void fail(const std::string& what) noexcept {
+  /// The first failure stops the recording; error() becomes "file: why". Builds the message
+  /// here, inside the try: a message that cannot be allocated still fails the recording.
+  void fail(const char* file, const char* why) noexcept {
     try {
       std::lock_guard<std::mutex> lk(m_);
-      if (!failed_) error_ = what;
+      if (failed_) return;
       failed_ = true;
-    } catch (...) {
+      try {
+        error_.assign(file).append(": ").append(why);
+      } catch (...) {
+        error_ = {};  // out of memory: stats().failed says it, error() cannot (see the class comment)
+      }
+    } catch (...) {  // std::mutex::lock: std::system_error
     }
   }
 
@@ -253,10 +275,10 @@ class StereoRecorder {
       const bool ok = !stats().failed;
       for (std::size_t i = 0; i < poses && ok; ++i) {
         const std::size_t n = recording::format_pose_row(line, sizeof line, pose_batch[i]);
-        if (std::fwrite(line, 1, n, poses_) != n) fail((dir_ / recording::kPoses).string() + ": write failed");
+        if (std::fwrite(line, 1, n, poses_) != n) fail(poses_file_.c_str(), "write failed");
       }
       if (poses > 0 && ok) {
-        if (std::fflush(poses_) != 0) fail((dir_ / recording::kPoses).string() + ": write failed");
+        if (std::fflush(poses_) != 0) fail(poses_file_.c_str(), "write failed");
         std::lock_guard<std::mutex> lk(m_);
         stats_.poses_written += poses;
       }
@@ -270,34 +292,34 @@ class StereoRecorder {
   }
 
   void write_pair(Slot& s, char* line, std::size_t size) noexcept {
-    try {
-      s.row.index = next_index_;
-      const std::string name = recording::image_name(next_index_);
-      for (int k = 0; k < 2; ++k) {
-        const std::filesystem::path file = dir_ / (k == 0 ? recording::kLeftDir : recording::kRightDir) / name;
-        bool written = false;
-        std::string why = "cannot write the image (disk full? permissions? directory removed?)";
-        try {
-          written = cv::imwrite(file.string(), k == 0 ? s.left : s.right, png_params_);
-        } catch (const std::exception& e) {
-          why = e.what();
-        }
-        if (!written) {
-          fail(file.string() + ": " + why);
-          return;
-        }
-      }
-      const std::size_t n = recording::format_timestamps_row(line, size, s.row);
-      if (std::fwrite(line, 1, n, ts_) != n || std::fflush(ts_) != 0) {
-        fail((dir_ / recording::kTimestamps).string() + ": write failed");
+    s.row.index = next_index_;
+    char name[32];
+    std::snprintf(name, sizeof name, recording::kImagePattern, static_cast<unsigned long long>(next_index_));
+    for (int k = 0; k < 2; ++k) {
+      image_file_.assign(image_prefix_[k]).append(name);  // within the capacity reserved at construction
+      bool written = false;
+      try {
+        written = cv::imwrite(image_file_, k == 0 ? s.left : s.right, png_params_);
+      } catch (const std::exception& e) {  // an encoder error, out of memory
+        fail(image_file_.c_str(), e.what());
+        return;
+      } catch (...) {
+        fail(image_file_.c_str(), "cannot write the image");
         return;
       }
-      ++next_index_;
-      std::lock_guard<std::mutex> lk(m_);
-      ++stats_.pairs_written;
-    } catch (const std::exception& e) {
-      fail(dir_.string() + ": " + e.what());
+      if (!written) {
+        fail(image_file_.c_str(), "cannot write the image (disk full? permissions? directory removed?)");
+        return;
+      }
     }
+    const std::size_t n = recording::format_timestamps_row(line, size, s.row);
+    if (std::fwrite(line, 1, n, ts_) != n || std::fflush(ts_) != 0) {
+      fail(ts_file_.c_str(), "write failed");
+      return;
+    }
+    ++next_index_;
+    std::lock_guard<std::mutex> lk(m_);
+    ++stats_.pairs_written;
   }
 
   std::filesystem::path dir_;
@@ -314,6 +336,9 @@ class StereoRecorder {
   std::condition_variable cv_;
   bool closed_ = false, failed_ = false;
   std::string error_;
+  std::string ts_file_, poses_file_;  ///< made at construction: the writer builds no strings
+  std::string image_prefix_[2];                  ///< DIR/left/, DIR/right/
+  std::string image_file_;                       ///< the image being written (capacity reserved at construction)
   RecorderStats stats_;
   std::thread writer_;
 };
