@@ -5,9 +5,11 @@
 // writes), the producer never waits.
 #include <act/core/frames.hpp>
 #include <act/onboard/pose_history.hpp>
+#include <act/perception/stereo_recording.hpp>  // pose_at: the recorded log's interpolation (Eigen only)
 
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <thread>
 #include <vector>
 
@@ -41,6 +43,38 @@ int main() {
   const V3 p0(1.0, -2.0, 3.0), vel(0.7, -0.3, 0.2);
   const double yaw_rate = 0.9;  // rad/s
   const double theta = 100.0;   // our time = autopilot time + 100 s
+
+  // ---- live and replayed: the recorded pose log's pose_at and the live history interpolate
+  // with the same code (act/core/pose_interpolation.hpp), so a replay puts a frame where the
+  // live run put it: the same samples (on one clock), the same pose, bit for bit, between
+  // samples; a curved path and a tumbling attitude so that the interpolation is not trivial.
+  {
+    PoseHistory h;
+    h.set_clock(offset_map(0.0));
+    std::vector<act::perception::PoseSample> log;
+    for (int k = 0; k < 60; ++k) {
+      const double a = 5.0 + 0.02 * k + 1e-4 * (k % 3);  // uneven spacing
+      const V3 p(std::sin(a), std::cos(2 * a), 0.3 * a);
+      const Q q = (Q(Eigen::AngleAxisd(0.9 * a, V3(0.2, 0.3, 1.0).normalized())) * yaw_q(0.1 * a)).normalized();
+      ACT_CHECK(h.push_position(a, p, V3::Zero()) == PosePushStatus::stored);
+      ACT_CHECK(h.push_attitude(a, q, V3::Zero()) == PosePushStatus::stored);
+      act::perception::PoseSample s;
+      s.time_s = a, s.p_W = p, s.q_WB = q.normalized();  // what push_attitude keeps
+      log.push_back(s);
+    }
+    int same = 0, queries = 0;
+    for (double t = 5.001; t < 6.17; t += 0.0037) {
+      const PoseQuery live = h.query(t);
+      act::perception::PoseSample replay;
+      const bool got = act::perception::pose_at(log, t, replay);
+      if (live.status != S::ok) continue;
+      ++queries;
+      ACT_CHECK(got);
+      same += got && live.position == replay.p_W && live.attitude.coeffs() == replay.q_WB.coeffs();
+    }
+    std::printf("live history vs recorded log: %d of %d poses bit for bit equal\n", same, queries);
+    ACT_CHECK(queries > 250 && same == queries);
+  }
 
   // ---- linear motion, constant-rate yaw, separate streams: position at 50 Hz from a = 10 s,
   // attitude at 40 Hz offset by 7 ms (their own stamps).

@@ -26,6 +26,7 @@
 #pragma once
 
 #include <act/core/error.hpp>
+#include <act/core/pose_interpolation.hpp>
 #include <act/onboard/clock_sync.hpp>
 
 #include <Eigen/Core>
@@ -226,35 +227,24 @@ class PoseHistory {
     const std::uint64_t count = r.count.load(std::memory_order_relaxed);
     if (count == 0) return b;
     const std::uint64_t n = std::min<std::uint64_t>(count, r.cap);
-    const std::uint64_t first = count - n, last = count - 1;
-    if (!(a >= r.at(first, 0))) {
-      b.status = PoseQueryStatus::before_history;
-      return b;
+    // The search and the weights are act::bracket_time's (shared with the recorded pose log's
+    // pose_at); the statuses are the history's.
+    const TimeBracket tb = bracket_time([&r](std::uint64_t i) { return r.at(i, 0); }, count - n, count - 1, a);
+    b.lo = tb.lo;
+    b.hi = tb.hi;
+    switch (tb.where) {
+      case TimeBracket::Where::before: b.status = PoseQueryStatus::before_history; break;
+      case TimeBracket::Where::after:
+        b.dt = tb.dt;
+        b.status = b.dt == 0 ? PoseQueryStatus::ok
+                   : b.dt <= p_.max_extrapolation_s ? PoseQueryStatus::extrapolated
+                                                    : PoseQueryStatus::stale;
+        break;
+      case TimeBracket::Where::inside:
+        b.w = tb.w;
+        b.status = tb.t1 - tb.t0 <= p_.max_gap_s ? PoseQueryStatus::ok : PoseQueryStatus::gap;
+        break;
     }
-    const double t_last = r.at(last, 0);
-    if (a >= t_last) {
-      b.lo = b.hi = last;
-      b.dt = a - t_last;
-      b.status = b.dt == 0 ? PoseQueryStatus::ok
-                 : b.dt <= p_.max_extrapolation_s ? PoseQueryStatus::extrapolated
-                                                  : PoseQueryStatus::stale;
-      return b;
-    }
-    std::uint64_t lo = first, hi = last;  // at(lo) <= a < at(hi)
-    while (hi - lo > 1) {
-      const std::uint64_t mid = lo + (hi - lo) / 2;
-      if (r.at(mid, 0) <= a) lo = mid;
-      else hi = mid;
-    }
-    const double t0 = r.at(lo, 0), t1 = r.at(hi, 0);
-    b.lo = lo;
-    b.hi = hi;
-    if (!(t1 - t0 <= p_.max_gap_s)) {
-      b.status = PoseQueryStatus::gap;
-      return b;
-    }
-    b.w = t1 > t0 ? (a - t0) / (t1 - t0) : 0.0;
-    b.status = PoseQueryStatus::ok;
     return b;
   }
 
@@ -282,8 +272,8 @@ class PoseHistory {
       } else {
         const Eigen::Vector3d p1(pos_.at(bp.hi, 1), pos_.at(bp.hi, 2), pos_.at(bp.hi, 3));
         const Eigen::Vector3d v1(pos_.at(bp.hi, 4), pos_.at(bp.hi, 5), pos_.at(bp.hi, 6));
-        q.position = p0 + (p1 - p0) * bp.w;
-        q.velocity = v0 + (v1 - v0) * bp.w;
+        q.position = lerp(p0, p1, bp.w);
+        q.velocity = lerp(v0, v1, bp.w);
       }
     }
     const Bracket ba = bracket(att_, a);
@@ -300,8 +290,8 @@ class PoseHistory {
       } else {
         const Eigen::Quaterniond q1(att_.at(ba.hi, 1), att_.at(ba.hi, 2), att_.at(ba.hi, 3), att_.at(ba.hi, 4));
         const Eigen::Vector3d w1(att_.at(ba.hi, 5), att_.at(ba.hi, 6), att_.at(ba.hi, 7));
-        q.attitude = q0.slerp(ba.w, q1).normalized();  // Eigen's slerp takes the shorter arc
-        q.body_rates = w0 + (w1 - w0) * ba.w;
+        q.attitude = interpolate_attitude(q0, q1, ba.w);
+        q.body_rates = lerp(w0, w1, ba.w);
       }
     }
     q.status = rank(q.position_status) >= rank(q.attitude_status) ? q.position_status : q.attitude_status;

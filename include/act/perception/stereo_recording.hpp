@@ -22,6 +22,7 @@
 #pragma once
 
 #include <act/core/error.hpp>
+#include <act/core/pose_interpolation.hpp>
 
 #include <Eigen/Geometry>
 
@@ -240,29 +241,29 @@ inline std::vector<PoseSample> read_pose_log(const std::filesystem::path& file) 
 inline bool pose_at(const std::vector<PoseSample>& log, double t, PoseSample& out, double max_gap_s = 0.5,
                     double max_extrapolation_s = 0.05) noexcept {
   if (log.empty() || !std::isfinite(t)) return false;
-  if (t <= log.front().time_s) {
-    if (log.front().time_s - t > max_extrapolation_s) return false;
-    out = log.front();
-    out.time_s = t;
-    return true;
+  // The search and the interpolation are act::bracket_time / lerp / interpolate_attitude, as
+  // in the live PoseHistory (act/onboard/pose_history.hpp); a log has no velocities, so outside
+  // it the end sample is held (for at most max_extrapolation_s) instead of extrapolated.
+  const TimeBracket b = bracket_time([&log](std::uint64_t i) { return log[static_cast<std::size_t>(i)].time_s; }, 0,
+                                     log.size() - 1, t);
+  switch (b.where) {
+    case TimeBracket::Where::before:
+      if (log.front().time_s - t > max_extrapolation_s) return false;
+      out = log.front();
+      break;
+    case TimeBracket::Where::after:
+      if (b.dt > max_extrapolation_s) return false;
+      out = log.back();
+      break;
+    case TimeBracket::Where::inside: {
+      if (b.t1 - b.t0 > max_gap_s) return false;
+      const PoseSample &s0 = log[static_cast<std::size_t>(b.lo)], &s1 = log[static_cast<std::size_t>(b.hi)];
+      out.p_W = lerp(s0.p_W, s1.p_W, b.w);
+      out.q_WB = interpolate_attitude(s0.q_WB, s1.q_WB, b.w);
+      break;
+    }
   }
-  if (t >= log.back().time_s) {
-    if (t - log.back().time_s > max_extrapolation_s) return false;
-    out = log.back();
-    out.time_s = t;
-    return true;
-  }
-  std::size_t lo = 0, hi = log.size() - 1;  // log[lo].t < t < log[hi].t
-  while (hi - lo > 1) {
-    const std::size_t mid = (lo + hi) / 2;
-    (log[mid].time_s <= t ? lo : hi) = mid;
-  }
-  const PoseSample &a = log[lo], &b = log[hi];
-  if (b.time_s - a.time_s > max_gap_s) return false;
-  const double u = (t - a.time_s) / (b.time_s - a.time_s);
   out.time_s = t;
-  out.p_W = (1 - u) * a.p_W + u * b.p_W;
-  out.q_WB = a.q_WB.slerp(u, b.q_WB);
   return true;
 }
 
