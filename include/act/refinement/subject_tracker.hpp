@@ -1,0 +1,694 @@
+// act/refinement/subject_tracker.hpp: several people, each with an identity across frames,
+// each refined by its own PolynomialRefiner (paper Sec. III.B per person; the paper films one
+// person, several is its future work, issue 14 item 1).
+//
+// Input: the unlabelled skeletons perception found at one instant (OpenPose's PAF association
+// groups keypoints into people, but says nothing about who is who from one frame to the next),
+// at most MaxSubjects of them (Detections, fixed capacity). Output: one slot per person, with a
+// stable integer id, a status (SubjectStatus), the measured and refined pose and the refiner's
+// prediction. Documented rules (docs/refinement.md, "Several subjects"):
+//
+//  * Prediction. A slot seen at t_s predicts its pose at t as its refined pose shifted by its
+//    centre's velocity v (EMA of the torso centre, clamped to max_speed_mps), the shift
+//    decaying with velocity_decay_s (a person who left the view does not walk on forever):
+//    d = v tau (1 - exp(-(t - t_s) / tau)); within refiner_horizon_s of t_s the slot's own
+//    refiner prediction (Eq. 2-3) replaces the joints it has a model for.
+//  * Cost and gate. cost(detection, slot) = mean distance of the joints valid in both the
+//    detection and the prediction (>= min_joints of them), metres. The pair is allowed when
+//    cost <= gate(t - t_s) = min(max_gate_m, gate_base_m + max_speed_mps (t - t_s)): gate_base_m
+//    covers measurement noise and one frame of limb motion, and a person's centre cannot leave
+//    the prediction faster than a person runs. Body proportions veto a pair whose limb lengths
+//    differ by more than signature_gate_m (median over the limbs), so two people crossing cannot
+//    swap if their bodies differ.
+//  * Assignment. Optimal over all one-to-one assignments (exhaustive: at most 209 for 4 x 4):
+//    first the most pairs, then the least total cost + signature_weight * signature distance.
+//  * Signature. Per slot and limb (kLimbs, 12), the median of the last kSignatureWindow measured
+//    lengths: bone lengths are a per-person constant that does not depend on where the person is,
+//    so it survives an occlusion of any length; the median ignores stereo outliers.
+//  * Re-entry. A slot not seen coasts (status coasting) for coast_time_s, where its own gate
+//    can take it back; then it is dormant: remembered for memory_time_s by its signature and last
+//    place. A detection no slot took starts a tentative track (id -1, status tentative, refined
+//    as usual). It becomes a remembered subject again (same id, status re_entered) when its
+//    accumulated signature is within reid_signature_m of exactly one plausible remembered
+//    subject (plausible: within gate_base_m + max_speed_mps * elapsed of its last place, no cap)
+//    and every other is at least reid_margin_m farther; it gets a new id (status new_subject)
+//    at once when no remembered subject is plausible or all are farther than reid_signature_m,
+//    and after confirm_frames when the evidence stays ambiguous. Ids are never reused and never
+//    change once given.
+//  * Capacity (compile time). At most MaxSubjects people followed at once (seen, tentative or
+//    coasting) and 2 MaxSubjects slots, so as many more are remembered (dormant). A new person
+//    beyond MaxSubjects followed is dropped (DetectionOutcome::dropped_no_free_slot); when every
+//    slot is taken, the oldest dormant memory makes room (counted in TrackResult::forgotten).
+//    Detections::push refuses beyond MaxSubjects and counts the refusals (dropped_overflow).
+//
+// Per-frame path (update, predict): never throws, never allocates (refiners are allocated at
+// construction). Depends on Eigen only.
+#pragma once
+
+#include <act/core/error.hpp>
+#include <act/core/skeleton.hpp>
+#include <act/refinement/polynomial_refiner.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <string_view>
+#include <vector>
+
+namespace act::refinement {
+
+/// The skeletons measured at one instant, unlabelled, at most Max of them.
+template <typename Scalar = double, int Max = 4>
+struct Detections {
+  static_assert(Max >= 1 && Max <= 8, "exhaustive assignment: at most 8 subjects");
+  std::array<SkeletonFrame<Scalar>, Max> frames{};
+  int count = 0;
+  int overflow = 0;  ///< pushes refused since clear() (more people than capacity)
+
+  void clear() noexcept { count = 0, overflow = 0; }
+  /// Adds one skeleton; false (and counted in overflow) when full.
+  bool push(const SkeletonFrame<Scalar>& f) noexcept {
+    if (count >= Max) return ++overflow, false;
+    frames[static_cast<std::size_t>(count++)] = f;
+    return true;
+  }
+};
+
+enum class SubjectStatus : std::uint8_t {
+  empty,        ///< free slot
+  tentative,    ///< seen, no id yet: waiting for signature evidence (re-entry or new person)
+  tracked,      ///< seen in this update, and in the previous one
+  new_subject,  ///< seen in this update: a new id
+  re_entered,   ///< seen in this update after missing at least one (coasting or remembered): old id kept
+  coasting,     ///< not seen in this update, predicted (t - last_seen <= coast_time_s)
+  dormant,      ///< not seen for longer: remembered by signature and last place only
+};
+
+/// What happened to one detection.
+enum class DetectionOutcome : std::uint8_t {
+  matched,                 ///< assigned to a slot that was tracked or coasting
+  re_identified,           ///< a tentative track that got a remembered id back by its signature
+  tentative,               ///< assigned to a tentative track (no id yet)
+  new_subject,             ///< started a subject with a new id
+  dropped_too_few_joints,  ///< fewer than min_joints finite valid joints: ignored
+  dropped_no_free_slot,    ///< every slot holds a subject being tracked or coasting: ignored
+  not_processed,           ///< the whole update was rejected (see TrackCode)
+};
+
+enum class TrackCode : std::uint8_t {
+  ok,
+  rejected_non_finite_time,    ///< t is NaN or infinite: nothing changed
+  rejected_out_of_order_time,  ///< t <= time of the previous update: nothing changed
+};
+
+constexpr std::string_view to_string(SubjectStatus s) noexcept {
+  switch (s) {
+    case SubjectStatus::empty: return "empty";
+    case SubjectStatus::tentative: return "tentative";
+    case SubjectStatus::tracked: return "tracked";
+    case SubjectStatus::new_subject: return "new_subject";
+    case SubjectStatus::re_entered: return "re_entered";
+    case SubjectStatus::coasting: return "coasting";
+    case SubjectStatus::dormant: return "dormant";
+  }
+  return "unknown";
+}
+constexpr std::string_view to_string(DetectionOutcome o) noexcept {
+  switch (o) {
+    case DetectionOutcome::matched: return "matched";
+    case DetectionOutcome::re_identified: return "re_identified";
+    case DetectionOutcome::tentative: return "tentative";
+    case DetectionOutcome::new_subject: return "new_subject";
+    case DetectionOutcome::dropped_too_few_joints: return "dropped_too_few_joints";
+    case DetectionOutcome::dropped_no_free_slot: return "dropped_no_free_slot";
+    case DetectionOutcome::not_processed: return "not_processed";
+  }
+  return "unknown";
+}
+constexpr std::string_view to_string(TrackCode c) noexcept {
+  switch (c) {
+    case TrackCode::ok: return "ok";
+    case TrackCode::rejected_non_finite_time: return "rejected_non_finite_time";
+    case TrackCode::rejected_out_of_order_time: return "rejected_out_of_order_time";
+  }
+  return "unknown";
+}
+
+/// Seen in this update (the pose is a measurement of now).
+constexpr bool is_visible(SubjectStatus s) noexcept {
+  return s == SubjectStatus::tentative || s == SubjectStatus::tracked || s == SubjectStatus::new_subject ||
+         s == SubjectStatus::re_entered;
+}
+/// Has an id and is seen or predicted now (what a camera can film: the cinematographer's subjects).
+constexpr bool is_followed(SubjectStatus s) noexcept {
+  return s == SubjectStatus::tracked || s == SubjectStatus::new_subject || s == SubjectStatus::re_entered ||
+         s == SubjectStatus::coasting;
+}
+
+struct SubjectTrackerParams {
+  PolynomialRefinerParams refiner{};  ///< one refiner per slot (the paper's, Sec. III.B)
+  double gate_base_m = 0.5;           ///< [m] gate for a subject seen in the previous frame (> 0)
+  double max_speed_mps = 4.0;         ///< [m/s] how fast a centre may leave its prediction (> 0): the gate's growth
+  double max_gate_m = 3.0;            ///< [m] cap of the position gate (>= gate_base_m)
+  double coast_time_s = 1.5;          ///< [s] a subject not seen is predicted and gated this long (> 0)
+  double memory_time_s = 60;          ///< [s] then remembered by signature this long (>= coast_time_s)
+  double refiner_horizon_s = 0.25;    ///< [s] the refiner's prediction is used this long after the last sight (>= 0)
+  double velocity_time_constant_s = 0.3;  ///< [s] EMA of the centre's velocity (> 0)
+  double velocity_decay_s = 1.0;      ///< [s] tau: a lost subject's predicted shift levels off (> 0)
+  int min_joints = 3;                 ///< finite valid joints a detection needs, and joints a cost needs ([1, 13])
+  double signature_gate_m = 0.10;     ///< [m] veto: a pair whose limb lengths differ more (median) never matches (> 0)
+  double signature_weight = 0.5;      ///< cost per metre of signature distance, in metres of position (>= 0)
+  int min_signature_limbs = 6;        ///< limbs a signature distance needs ([1, 12])
+  int min_signature_samples = 5;      ///< samples a limb's median needs to count ([1, 32])
+  double reid_signature_m = 0.02;     ///< [m] re-identification threshold (median limb-length difference, > 0)
+  double reid_margin_m = 0.01;        ///< [m] the runner-up must be this much farther (>= 0)
+  int confirm_frames = 15;            ///< a tentative track gets a new id after this many frames without evidence ([1, 1000])
+
+  void validate() const {
+    refiner.validate(32, 7);
+    if (!(gate_base_m > 0)) throw InvalidParameter("SubjectTrackerParams::gate_base_m", "must be > 0");
+    if (!(max_speed_mps > 0 && std::isfinite(max_speed_mps)))
+      throw InvalidParameter("SubjectTrackerParams::max_speed_mps", "must be finite and > 0");
+    if (!(max_gate_m >= gate_base_m)) throw InvalidParameter("SubjectTrackerParams::max_gate_m", "must be >= gate_base_m");
+    if (!(coast_time_s > 0)) throw InvalidParameter("SubjectTrackerParams::coast_time_s", "must be > 0");
+    if (!(memory_time_s >= coast_time_s))
+      throw InvalidParameter("SubjectTrackerParams::memory_time_s", "must be >= coast_time_s");
+    if (!(refiner_horizon_s >= 0)) throw InvalidParameter("SubjectTrackerParams::refiner_horizon_s", "must be >= 0");
+    if (!(velocity_time_constant_s > 0))
+      throw InvalidParameter("SubjectTrackerParams::velocity_time_constant_s", "must be > 0");
+    if (!(velocity_decay_s > 0)) throw InvalidParameter("SubjectTrackerParams::velocity_decay_s", "must be > 0");
+    if (min_joints < 1 || min_joints > kJointCount)
+      throw InvalidParameter("SubjectTrackerParams::min_joints", "must be in [1, 13]");
+    if (!(signature_gate_m > 0)) throw InvalidParameter("SubjectTrackerParams::signature_gate_m", "must be > 0");
+    if (!(signature_weight >= 0 && std::isfinite(signature_weight)))
+      throw InvalidParameter("SubjectTrackerParams::signature_weight", "must be finite and >= 0");
+    if (min_signature_limbs < 1 || min_signature_limbs > kLimbCount)
+      throw InvalidParameter("SubjectTrackerParams::min_signature_limbs", "must be in [1, 12]");
+    if (min_signature_samples < 1 || min_signature_samples > 32)
+      throw InvalidParameter("SubjectTrackerParams::min_signature_samples", "must be in [1, 32]");
+    if (!(reid_signature_m > 0)) throw InvalidParameter("SubjectTrackerParams::reid_signature_m", "must be > 0");
+    if (!(reid_margin_m >= 0)) throw InvalidParameter("SubjectTrackerParams::reid_margin_m", "must be >= 0");
+    if (confirm_frames < 1 || confirm_frames > 1000)
+      throw InvalidParameter("SubjectTrackerParams::confirm_frames", "must be in [1, 1000]");
+  }
+};
+
+/// Limb lengths of one person (metres, kLimbs order), NaN where unknown.
+template <typename Scalar>
+using BodySignature = std::array<Scalar, kLimbCount>;
+
+/// Median over the limbs known in both of |a - b| (metres); NaN with fewer than min_limbs.
+template <typename Scalar>
+Scalar signature_distance(const BodySignature<Scalar>& a, const BodySignature<Scalar>& b, int min_limbs) noexcept {
+  std::array<Scalar, kLimbCount> d{};
+  int n = 0;
+  for (int l = 0; l < kLimbCount; ++l) {
+    const auto i = static_cast<std::size_t>(l);
+    if (std::isfinite(a[i]) && std::isfinite(b[i])) d[static_cast<std::size_t>(n++)] = std::abs(a[i] - b[i]);
+  }
+  if (n < min_limbs || n == 0) return std::numeric_limits<Scalar>::quiet_NaN();
+  std::sort(d.begin(), d.begin() + n);
+  return n % 2 == 1 ? d[static_cast<std::size_t>(n / 2)]
+                    : Scalar(0.5) * (d[static_cast<std::size_t>(n / 2 - 1)] + d[static_cast<std::size_t>(n / 2)]);
+}
+
+/// The measured limb lengths of one skeleton (NaN where an end is invalid).
+template <typename Scalar>
+BodySignature<Scalar> limb_signature(const SkeletonFrame<Scalar>& f) noexcept {
+  BodySignature<Scalar> s{};
+  for (int l = 0; l < kLimbCount; ++l) s[static_cast<std::size_t>(l)] = limb_length(f, kLimbs[static_cast<std::size_t>(l)]);
+  return s;
+}
+
+/// One slot of the tracker: a person and what the tracker knows of them.
+template <typename Scalar = double>
+struct TrackedSubject {
+  using Frame = SkeletonFrame<Scalar>;
+  using Vec3 = Eigen::Matrix<Scalar, 3, 1>;
+  static constexpr int kSignatureWindow = 32;
+
+  int id = -1;  ///< stable identity (>= 0); -1 while empty or tentative
+  SubjectStatus status = SubjectStatus::empty;
+  int detection = -1;        ///< index of this update's detection, -1 when not seen
+  Scalar first_seen = 0;     ///< [s]
+  Scalar last_seen = 0;      ///< [s]
+  int frames_seen = 0;       ///< updates with a detection since the slot (or its tentative track) started
+  Scalar match_cost = std::numeric_limits<Scalar>::quiet_NaN();          ///< [m] this update's cost (matched only)
+  Scalar signature_distance = std::numeric_limits<Scalar>::quiet_NaN();  ///< [m] detection vs slot, this update
+  Frame measured;            ///< this update's measurement (all invalid when not seen)
+  Frame refined;             ///< refined pose at last_seen
+  RefineStatus refine{};     ///< what the refiner did at last_seen
+  Vec3 velocity = Vec3::Zero();  ///< [m/s] torso centre (W)
+  BodySignature<Scalar> signature{};  ///< median limb lengths (NaN: fewer than min_signature_samples)
+
+  bool visible() const noexcept { return is_visible(status); }
+  bool followed() const noexcept { return is_followed(status); }
+};
+
+/// What one update did.
+template <int Max>
+struct TrackResult {
+  TrackCode code = TrackCode::ok;
+  int detections = 0;  ///< detections given (Detections::count)
+  std::array<DetectionOutcome, Max> outcome{};  ///< per detection
+  std::array<int, Max> slot{};                  ///< per detection: the slot it went to, -1 if dropped
+  int visible = 0;          ///< subjects with an id seen now
+  int coasting = 0;         ///< subjects with an id predicted now
+  int tentative = 0;
+  int new_subjects = 0;
+  int re_entered = 0;
+  int dropped = 0;          ///< detections ignored (too few joints, no slot) + overflow
+  int dropped_overflow = 0; ///< Detections::overflow: people beyond the compile-time capacity
+  int forgotten = 0;        ///< dormant identities evicted to make room
+
+  bool ok() const noexcept { return code == TrackCode::ok; }
+  /// The subjects a camera can film (visible + coasting): the cinematographer's subject count.
+  int subject_count() const noexcept { return visible + coasting; }
+};
+
+template <typename Scalar = double, int MaxSubjects = 4>
+class SubjectTracker {
+ public:
+  static_assert(MaxSubjects >= 1 && MaxSubjects <= 8, "exhaustive assignment: at most 8 subjects");
+  static constexpr int kMaxSubjects = MaxSubjects;
+  /// Slots: MaxSubjects people followed at once (seen, tentative or coasting), and as many
+  /// again remembered (dormant) so that a re-entry never has to evict its own memory.
+  static constexpr int kSlots = 2 * MaxSubjects;
+  using Frame = SkeletonFrame<Scalar>;
+  using Vec3 = Eigen::Matrix<Scalar, 3, 1>;
+  using Params = SubjectTrackerParams;
+  using Refiner = PolynomialRefiner<Scalar>;
+  using Subject = TrackedSubject<Scalar>;
+  using Input = Detections<Scalar, MaxSubjects>;
+  using Result = TrackResult<MaxSubjects>;
+
+  explicit SubjectTracker(const Params& params = {}) : params_((params.validate(), params)) {
+    refiners_.reserve(static_cast<std::size_t>(kSlots));  // setup: the only allocation
+    for (int s = 0; s < kSlots; ++s) refiners_.emplace_back(params_.refiner);
+    reset();
+  }
+
+  const Params& params() const noexcept { return params_; }
+
+  void reset() noexcept {
+    for (auto& s : slots_) s = Subject{};
+    for (auto& r : refiners_) r.reset();
+    for (auto& w : windows_) w = Window{};
+    next_id_ = 0;
+    has_time_ = false;
+  }
+
+  /// One capture instant: the unlabelled detections at time t (s, strictly increasing).
+  Result update(Scalar t, const Input& in) noexcept {
+    Result res;
+    res.detections = std::clamp(in.count, 0, MaxSubjects);
+    res.outcome.fill(DetectionOutcome::not_processed);
+    res.slot.fill(-1);
+    if (!std::isfinite(t)) return res.code = TrackCode::rejected_non_finite_time, res;
+    if (has_time_ && !(t > last_time_)) return res.code = TrackCode::rejected_out_of_order_time, res;
+    has_time_ = true;
+    last_time_ = t;
+    const int nd = res.detections;
+    res.dropped_overflow = std::max(0, in.overflow) + std::max(0, in.count - MaxSubjects);
+
+    // Clean detections: a joint flagged valid but not finite is not a measurement.
+    std::array<bool, MaxSubjects> usable{};
+    for (int d = 0; d < nd; ++d) {
+      Frame& f = det_[static_cast<std::size_t>(d)];
+      f = in.frames[static_cast<std::size_t>(d)];
+      for (int j = 0; j < kJointCount; ++j)
+        if (f.valid.test(static_cast<std::size_t>(j)) && !f.positions.col(j).allFinite()) f.invalidate(static_cast<Joint>(j));
+      usable[static_cast<std::size_t>(d)] = static_cast<int>(f.valid.count()) >= params_.min_joints;
+      if (!usable[static_cast<std::size_t>(d)]) res.outcome[static_cast<std::size_t>(d)] = DetectionOutcome::dropped_too_few_joints;
+      det_sig_[static_cast<std::size_t>(d)] = limb_signature(f);
+    }
+
+    // Age the slots and predict the ones that can be matched by position.
+    for (int s = 0; s < kSlots; ++s) {
+      Subject& sub = slots_[static_cast<std::size_t>(s)];
+      sub.detection = -1;
+      sub.match_cost = sub.signature_distance = std::numeric_limits<Scalar>::quiet_NaN();
+      if (sub.status == SubjectStatus::empty) continue;
+      const Scalar elapsed = t - sub.last_seen;
+      if (sub.status == SubjectStatus::tentative && elapsed > Scalar(params_.coast_time_s)) {
+        free_slot(s);  // a tentative track that vanished: it was never anyone
+        continue;
+      }
+      if (elapsed > Scalar(params_.memory_time_s)) {
+        free_slot(s);
+        continue;
+      }
+      predict_slot(s, t, pred_[static_cast<std::size_t>(s)]);
+    }
+
+    // Candidates for the assignment: tracked, new, re-entered, coasting and tentative slots.
+    allowed_.fill(false);
+    for (int d = 0; d < nd; ++d) {
+      if (!usable[static_cast<std::size_t>(d)]) continue;
+      for (int s = 0; s < kSlots; ++s) {
+        const Subject& sub = slots_[static_cast<std::size_t>(s)];
+        if (sub.status == SubjectStatus::empty || sub.status == SubjectStatus::dormant) continue;
+        const Scalar elapsed = t - sub.last_seen;
+        if (elapsed > Scalar(params_.coast_time_s)) continue;  // becomes dormant below
+        Scalar c;
+        if (!pose_cost(det_[static_cast<std::size_t>(d)], pred_[static_cast<std::size_t>(s)], c)) continue;
+        if (c > gate(elapsed)) continue;
+        const Scalar sd = signature_distance(det_sig_[static_cast<std::size_t>(d)], sub.signature, params_.min_signature_limbs);
+        if (std::isfinite(sd) && sd > Scalar(params_.signature_gate_m)) continue;
+        allowed_[idx(d, s)] = true;
+        cost_[idx(d, s)] = c + (std::isfinite(sd) ? Scalar(params_.signature_weight) * sd : Scalar(0));
+        pos_cost_[idx(d, s)] = c;
+        sig_cost_[idx(d, s)] = sd;
+      }
+    }
+    assign(nd);
+
+    // Apply the matches.
+    std::array<bool, kSlots> taken{};
+    for (int d = 0; d < nd; ++d) {
+      const int s = best_[static_cast<std::size_t>(d)];
+      if (s < 0) continue;
+      taken[static_cast<std::size_t>(s)] = true;
+      Subject& sub = slots_[static_cast<std::size_t>(s)];
+      const SubjectStatus before = sub.status;
+      sub.match_cost = pos_cost_[idx(d, s)];
+      sub.signature_distance = sig_cost_[idx(d, s)];
+      observe(s, d, t);
+      res.slot[static_cast<std::size_t>(d)] = s;
+      if (before == SubjectStatus::tentative) {
+        sub.status = SubjectStatus::tentative;
+        res.outcome[static_cast<std::size_t>(d)] = DetectionOutcome::tentative;
+      } else {
+        sub.status = before == SubjectStatus::coasting ? SubjectStatus::re_entered : SubjectStatus::tracked;
+        res.outcome[static_cast<std::size_t>(d)] = DetectionOutcome::matched;
+      }
+    }
+
+    // Unmatched detections start tentative tracks (or are dropped when no slot is free).
+    for (int d = 0; d < nd; ++d) {
+      if (!usable[static_cast<std::size_t>(d)] || best_[static_cast<std::size_t>(d)] >= 0) continue;
+      const int s = free_slot_index(taken, res);
+      if (s < 0) {
+        res.outcome[static_cast<std::size_t>(d)] = DetectionOutcome::dropped_no_free_slot;
+        continue;
+      }
+      taken[static_cast<std::size_t>(s)] = true;
+      Subject& sub = slots_[static_cast<std::size_t>(s)];
+      sub = Subject{};
+      windows_[static_cast<std::size_t>(s)] = Window{};
+      refiners_[static_cast<std::size_t>(s)].reset();
+      sub.status = SubjectStatus::tentative;
+      sub.first_seen = t;
+      observe(s, d, t);
+      res.slot[static_cast<std::size_t>(d)] = s;
+      res.outcome[static_cast<std::size_t>(d)] = DetectionOutcome::tentative;
+    }
+
+    // Tentative tracks: re-identify, or give a new id (see the file comment).
+    for (int s = 0; s < kSlots; ++s) {
+      Subject& sub = slots_[static_cast<std::size_t>(s)];
+      if (sub.status != SubjectStatus::tentative || sub.detection < 0) continue;
+      const int d = sub.detection;
+      int best = -1;
+      Scalar best_d = std::numeric_limits<Scalar>::infinity(), second_d = best_d;
+      bool plausible = false, undecided = false;
+      for (int o = 0; o < kSlots; ++o) {
+        const Subject& old = slots_[static_cast<std::size_t>(o)];
+        if (o == s || old.id < 0 || taken[static_cast<std::size_t>(o)] || old.visible()) continue;
+        const Scalar elapsed = t - old.last_seen;
+        Vec3 a, b;
+        if (!torso_centre(sub.refined, a) || !torso_centre(pred_[static_cast<std::size_t>(o)], b)) continue;
+        if ((a - b).norm() > Scalar(params_.gate_base_m) + Scalar(params_.max_speed_mps) * elapsed) continue;
+        plausible = true;
+        const Scalar sd = signature_distance(sub.signature, old.signature, params_.min_signature_limbs);
+        if (!std::isfinite(sd)) {
+          undecided = true;
+          continue;
+        }
+        if (sd < best_d) second_d = best_d, best_d = sd, best = o;
+        else if (sd < second_d) second_d = sd;
+      }
+      const bool confident = best >= 0 && best_d <= Scalar(params_.reid_signature_m) &&
+                             second_d >= best_d + Scalar(params_.reid_margin_m) && !undecided;
+      if (confident) {
+        adopt(best, s, t);
+        res.slot[static_cast<std::size_t>(d)] = best;
+        res.outcome[static_cast<std::size_t>(d)] = DetectionOutcome::re_identified;
+        taken[static_cast<std::size_t>(best)] = true;
+        continue;
+      }
+      const bool excluded = !plausible || (!undecided && best_d > Scalar(params_.reid_signature_m));
+      if (excluded || sub.frames_seen >= params_.confirm_frames) {
+        sub.id = next_id_++;
+        sub.status = SubjectStatus::new_subject;
+        res.outcome[static_cast<std::size_t>(d)] = DetectionOutcome::new_subject;
+      }
+    }
+
+    // Status of the slots not seen, and the counts.
+    for (int s = 0; s < kSlots; ++s) {
+      Subject& sub = slots_[static_cast<std::size_t>(s)];
+      if (sub.status == SubjectStatus::empty) continue;
+      if (sub.detection < 0 && sub.status != SubjectStatus::tentative)
+        sub.status = (t - sub.last_seen <= Scalar(params_.coast_time_s)) ? SubjectStatus::coasting : SubjectStatus::dormant;
+      switch (sub.status) {
+        case SubjectStatus::tracked: ++res.visible; break;
+        case SubjectStatus::new_subject: ++res.visible, ++res.new_subjects; break;
+        case SubjectStatus::re_entered: ++res.visible, ++res.re_entered; break;
+        case SubjectStatus::coasting: ++res.coasting; break;
+        case SubjectStatus::tentative: ++res.tentative; break;
+        default: break;
+      }
+    }
+    for (int d = 0; d < nd; ++d) {
+      const DetectionOutcome o = res.outcome[static_cast<std::size_t>(d)];
+      if (o == DetectionOutcome::dropped_too_few_joints || o == DetectionOutcome::dropped_no_free_slot) ++res.dropped;
+    }
+    res.dropped += res.dropped_overflow;
+    return res;
+  }
+
+  /// All kSlots slots (empty ones have status empty).
+  const std::array<Subject, kSlots>& subjects() const noexcept { return slots_; }
+  /// The slot holding id, or nullptr (never seen, or forgotten).
+  const Subject* find(int id) const noexcept {
+    if (id < 0) return nullptr;
+    for (const Subject& s : slots_)
+      if (s.id == id && s.status != SubjectStatus::empty) return &s;
+    return nullptr;
+  }
+  /// The refiner of id's slot, or nullptr.
+  const Refiner* refiner(int id) const noexcept {
+    const Subject* s = find(id);
+    return s ? &refiners_[static_cast<std::size_t>(s - slots_.data())] : nullptr;
+  }
+  /// Subjects with an id seen now or coasting (the cinematographer's subject count).
+  int subject_count() const noexcept {
+    int n = 0;
+    for (const Subject& s : slots_) n += s.followed() ? 1 : 0;
+    return n;
+  }
+  /// id's predicted pose at time t (the rule of the file comment); false when unknown.
+  bool predict(int id, Scalar t, Frame& out) const noexcept {
+    const Subject* s = find(id);
+    if (s == nullptr || !std::isfinite(t)) return false;
+    predict_slot(static_cast<int>(s - slots_.data()), t, out);
+    return out.valid.any();
+  }
+
+ private:
+  struct Window {  // last kSignatureWindow measured lengths per limb (ring)
+    std::array<std::array<Scalar, Subject::kSignatureWindow>, kLimbCount> v{};
+    std::array<int, kLimbCount> n{};
+    std::array<int, kLimbCount> head{};
+  };
+
+  static constexpr std::size_t idx(int d, int s) noexcept { return static_cast<std::size_t>(d * kSlots + s); }
+
+  Scalar gate(Scalar elapsed) const noexcept {
+    return std::min(Scalar(params_.max_gate_m), Scalar(params_.gate_base_m) + Scalar(params_.max_speed_mps) * elapsed);
+  }
+
+  /// The torso centre (hip and shoulders that are valid), else the centroid.
+  static bool torso_centre(const Frame& f, Vec3& out) noexcept {
+    Vec3 sum = Vec3::Zero();
+    int n = 0;
+    for (Joint j : {Joint::hip, Joint::left_shoulder, Joint::right_shoulder})
+      if (f.is_valid(j)) sum += f.position(j), ++n;
+    if (n > 0) return out = sum / Scalar(n), true;
+    return centroid(f, out);
+  }
+  /// Centre over the torso joints valid in both (so a change of visible joints is no motion).
+  static bool common_centre(const Frame& a, const Frame& b, Vec3& ca, Vec3& cb) noexcept {
+    Frame x = a, y = b;
+    x.valid &= b.valid;
+    y.valid &= a.valid;
+    return torso_centre(x, ca) && torso_centre(y, cb);
+  }
+
+  bool pose_cost(const Frame& det, const Frame& pred, Scalar& c) const noexcept {
+    const JointMask both = det.valid & pred.valid;
+    if (static_cast<int>(both.count()) < std::min(params_.min_joints, static_cast<int>(det.valid.count()))) return false;
+    if (both.none()) return false;
+    c = mean_joint_distance(det, pred);
+    return std::isfinite(c);
+  }
+
+  void predict_slot(int s, Scalar t, Frame& out) const noexcept {
+    const Subject& sub = slots_[static_cast<std::size_t>(s)];
+    const Scalar elapsed = std::max(Scalar(0), t - sub.last_seen);
+    const Scalar tau = Scalar(params_.velocity_decay_s);
+    const Vec3 shift = sub.velocity * (tau * (Scalar(1) - std::exp(-elapsed / tau)));
+    out = sub.refined;
+    for (int j = 0; j < kJointCount; ++j)
+      if (out.valid.test(static_cast<std::size_t>(j))) out.positions.col(j) += shift;
+    if (elapsed <= Scalar(params_.refiner_horizon_s) && elapsed > 0) {
+      Frame model;
+      if (refiners_[static_cast<std::size_t>(s)].predict(t, model))
+        for (int j = 0; j < kJointCount; ++j)
+          if (model.valid.test(static_cast<std::size_t>(j))) out.set(static_cast<Joint>(j), model.positions.col(j));
+    }
+  }
+
+  /// Feed detection d to slot s at time t: refiner, velocity, signature.
+  void observe(int s, int d, Scalar t) noexcept {
+    Subject& sub = slots_[static_cast<std::size_t>(s)];
+    const Frame& m = det_[static_cast<std::size_t>(d)];
+    const bool had = sub.frames_seen > 0;
+    const Scalar dt = t - sub.last_seen;
+    prev_ = sub.refined;
+    sub.measured = m;
+    sub.refine = refiners_[static_cast<std::size_t>(s)].update(t, m, sub.refined);
+    if (!sub.refine.ok() || sub.refined.valid.none()) sub.refined = m;
+    Vec3 a, b;
+    if (had && dt > 0 && common_centre(prev_, sub.refined, a, b)) {
+      Vec3 v = (b - a) / dt;
+      const Scalar vmax = Scalar(params_.max_speed_mps);
+      if (v.norm() > vmax) v *= vmax / v.norm();
+      const Scalar alpha = Scalar(1) - std::exp(-dt / Scalar(params_.velocity_time_constant_s));
+      sub.velocity += alpha * (v - sub.velocity);
+    }
+    sub.detection = d;
+    sub.last_seen = t;
+    ++sub.frames_seen;
+    // Signature: the median of the last kSignatureWindow measured lengths per limb.
+    Window& w = windows_[static_cast<std::size_t>(s)];
+    const BodySignature<Scalar>& len = det_sig_[static_cast<std::size_t>(d)];
+    for (int l = 0; l < kLimbCount; ++l) {
+      const auto i = static_cast<std::size_t>(l);
+      if (std::isfinite(len[i]) && len[i] > 0) {
+        w.v[i][static_cast<std::size_t>(w.head[i])] = len[i];
+        w.head[i] = (w.head[i] + 1) % Subject::kSignatureWindow;
+        w.n[i] = std::min(w.n[i] + 1, Subject::kSignatureWindow);
+      }
+      if (w.n[i] < params_.min_signature_samples) {
+        sub.signature[i] = std::numeric_limits<Scalar>::quiet_NaN();
+        continue;
+      }
+      std::array<Scalar, Subject::kSignatureWindow> tmp = w.v[i];
+      const auto n = static_cast<std::ptrdiff_t>(w.n[i]);
+      std::nth_element(tmp.begin(), tmp.begin() + n / 2, tmp.begin() + n);
+      sub.signature[i] = tmp[static_cast<std::size_t>(n / 2)];
+    }
+  }
+
+  /// Remembered slot o takes over tentative slot s (same person back): o keeps its id,
+  /// gets s's refiner state, pose and signature evidence; s is freed.
+  void adopt(int o, int s, Scalar t) noexcept {
+    Subject& old = slots_[static_cast<std::size_t>(o)];
+    Subject& tent = slots_[static_cast<std::size_t>(s)];
+    const int id = old.id;
+    const Scalar first = old.first_seen;
+    const int seen = old.frames_seen;
+    old = tent;
+    old.id = id;
+    old.first_seen = first;
+    old.frames_seen = seen + tent.frames_seen;
+    old.status = SubjectStatus::re_entered;
+    old.last_seen = t;
+    std::swap(refiners_[static_cast<std::size_t>(o)], refiners_[static_cast<std::size_t>(s)]);
+    // Merge the signature evidence: the tentative window's samples are the newest.
+    Window& wo = windows_[static_cast<std::size_t>(o)];
+    const Window& ws = windows_[static_cast<std::size_t>(s)];
+    for (int l = 0; l < kLimbCount; ++l) {
+      const auto i = static_cast<std::size_t>(l);
+      for (int k = 0; k < ws.n[i]; ++k) {
+        const int src = (ws.head[i] - ws.n[i] + k + 2 * Subject::kSignatureWindow) % Subject::kSignatureWindow;
+        wo.v[i][static_cast<std::size_t>(wo.head[i])] = ws.v[i][static_cast<std::size_t>(src)];
+        wo.head[i] = (wo.head[i] + 1) % Subject::kSignatureWindow;
+        wo.n[i] = std::min(wo.n[i] + 1, Subject::kSignatureWindow);
+      }
+    }
+    free_slot(s);
+  }
+
+  void free_slot(int s) noexcept {
+    slots_[static_cast<std::size_t>(s)] = Subject{};
+    windows_[static_cast<std::size_t>(s)] = Window{};
+  }
+
+  /// -1 when MaxSubjects people are already followed (seen, tentative or coasting); else an
+  /// empty slot, else the dormant slot seen longest ago (its memory is forgotten).
+  int free_slot_index(const std::array<bool, kSlots>& taken, Result& res) noexcept {
+    int followed = 0;
+    for (int s = 0; s < kSlots; ++s) {
+      const SubjectStatus st = slots_[static_cast<std::size_t>(s)].status;
+      followed += (st != SubjectStatus::empty && st != SubjectStatus::dormant) ? 1 : 0;
+    }
+    if (followed >= MaxSubjects) return -1;
+    for (int s = 0; s < kSlots; ++s)
+      if (!taken[static_cast<std::size_t>(s)] && slots_[static_cast<std::size_t>(s)].status == SubjectStatus::empty) return s;
+    int oldest = -1;
+    for (int s = 0; s < kSlots; ++s) {
+      const Subject& sub = slots_[static_cast<std::size_t>(s)];
+      if (taken[static_cast<std::size_t>(s)] || sub.status != SubjectStatus::dormant) continue;
+      if (oldest < 0 || sub.last_seen < slots_[static_cast<std::size_t>(oldest)].last_seen) oldest = s;
+    }
+    if (oldest >= 0) ++res.forgotten;
+    return oldest;
+  }
+
+  /// Exhaustive optimal assignment: most pairs, then least total cost. best_[d] = slot or -1.
+  void assign(int nd) noexcept {
+    best_.fill(-1);
+    cur_.fill(-1);
+    best_pairs_ = 0;
+    best_cost_ = std::numeric_limits<Scalar>::infinity();
+    search(0, nd, 0, Scalar(0), 0u);
+  }
+  void search(int d, int nd, int pairs, Scalar cost, unsigned used) noexcept {
+    if (d == nd) {
+      if (pairs > best_pairs_ || (pairs == best_pairs_ && cost < best_cost_)) best_pairs_ = pairs, best_cost_ = cost, best_ = cur_;
+      return;
+    }
+    if (pairs + (nd - d) < best_pairs_) return;  // cannot beat the best pair count
+    for (int s = 0; s < kSlots; ++s) {
+      if ((used >> s) & 1u || !allowed_[idx(d, s)]) continue;
+      cur_[static_cast<std::size_t>(d)] = s;
+      search(d + 1, nd, pairs + 1, cost + cost_[idx(d, s)], used | (1u << s));
+    }
+    cur_[static_cast<std::size_t>(d)] = -1;
+    search(d + 1, nd, pairs, cost, used);
+  }
+
+  Params params_;
+  std::vector<Refiner> refiners_;  // kSlots, allocated once (a refiner is ~90 kB)
+  std::array<Subject, kSlots> slots_{};
+  std::array<Window, kSlots> windows_{};
+  std::array<Frame, MaxSubjects> det_{};
+  std::array<Frame, kSlots> pred_{};
+  std::array<BodySignature<Scalar>, MaxSubjects> det_sig_{};
+  std::array<bool, MaxSubjects * kSlots> allowed_{};
+  std::array<Scalar, MaxSubjects * kSlots> cost_{}, pos_cost_{}, sig_cost_{};
+  std::array<int, MaxSubjects> best_{}, cur_{};
+  int best_pairs_ = 0;
+  Scalar best_cost_ = 0;
+  Frame prev_;
+  int next_id_ = 0;
+  bool has_time_ = false;
+  Scalar last_time_ = 0;
+};
+
+}  // namespace act::refinement
