@@ -158,13 +158,14 @@ struct SubjectTrackerParams {
   double velocity_time_constant_s = 0.3;  ///< [s] EMA of the centre's velocity (> 0)
   double velocity_decay_s = 1.0;      ///< [s] tau: a lost subject's predicted shift levels off (> 0)
   int min_joints = 3;                 ///< finite valid joints a detection needs, and joints a cost needs ([1, 13])
-  double signature_gate_m = 0.10;     ///< [m] veto: a pair whose limb lengths differ more (median) never matches (> 0)
-  double signature_weight = 0.5;      ///< cost per metre of signature distance, in metres of position (>= 0)
+  double signature_weight = 0.5;      ///< position cost per metre of single-frame signature distance (>= 0)
+  double signature_exclude_m = 0.10;  ///< [m] a tentative track this far from every remembered body is new at once (> 0)
   int min_signature_limbs = 6;        ///< limbs a signature distance needs ([1, 12])
   int min_signature_samples = 5;      ///< samples a limb's median needs to count ([1, 32])
-  double reid_signature_m = 0.02;     ///< [m] re-identification threshold (median limb-length difference, > 0)
+  double reid_signature_m = 0.015;    ///< [m] re-identification threshold at confirm_frames (median limb-length difference, > 0)
+  double reid_early_signature_m = 0.005;  ///< [m] the same before confirm_frames: only a clear match (<= reid_signature_m)
   double reid_margin_m = 0.01;        ///< [m] the runner-up must be this much farther (>= 0)
-  int confirm_frames = 15;            ///< a tentative track gets a new id after this many frames without evidence ([1, 1000])
+  int confirm_frames = 30;            ///< a tentative track decides after this many frames (1 s at 30 Hz, [1, 1000])
 
   void validate() const {
     refiner.validate(32, 7);
@@ -181,7 +182,7 @@ struct SubjectTrackerParams {
     if (!(velocity_decay_s > 0)) throw InvalidParameter("SubjectTrackerParams::velocity_decay_s", "must be > 0");
     if (min_joints < 1 || min_joints > kJointCount)
       throw InvalidParameter("SubjectTrackerParams::min_joints", "must be in [1, 13]");
-    if (!(signature_gate_m > 0)) throw InvalidParameter("SubjectTrackerParams::signature_gate_m", "must be > 0");
+    if (!(signature_exclude_m > 0)) throw InvalidParameter("SubjectTrackerParams::signature_exclude_m", "must be > 0");
     if (!(signature_weight >= 0 && std::isfinite(signature_weight)))
       throw InvalidParameter("SubjectTrackerParams::signature_weight", "must be finite and >= 0");
     if (min_signature_limbs < 1 || min_signature_limbs > kLimbCount)
@@ -189,6 +190,8 @@ struct SubjectTrackerParams {
     if (min_signature_samples < 1 || min_signature_samples > 32)
       throw InvalidParameter("SubjectTrackerParams::min_signature_samples", "must be in [1, 32]");
     if (!(reid_signature_m > 0)) throw InvalidParameter("SubjectTrackerParams::reid_signature_m", "must be > 0");
+    if (!(reid_early_signature_m > 0 && reid_early_signature_m <= reid_signature_m))
+      throw InvalidParameter("SubjectTrackerParams::reid_early_signature_m", "must be in (0, reid_signature_m]");
     if (!(reid_margin_m >= 0)) throw InvalidParameter("SubjectTrackerParams::reid_margin_m", "must be >= 0");
     if (confirm_frames < 1 || confirm_frames > 1000)
       throw InvalidParameter("SubjectTrackerParams::confirm_frames", "must be in [1, 1000]");
@@ -237,7 +240,7 @@ struct TrackedSubject {
   int frames_seen = 0;       ///< updates with a detection since the slot (or its tentative track) started
   Scalar match_cost = std::numeric_limits<Scalar>::quiet_NaN();          ///< [m] this update's cost (matched only)
   Scalar signature_distance = std::numeric_limits<Scalar>::quiet_NaN();  ///< [m] detection vs slot, this update
-  Frame measured;            ///< this update's measurement (all invalid when not seen)
+  Frame measured;            ///< the measurement at last_seen (the detection, non-finite joints invalid)
   Frame refined;             ///< refined pose at last_seen
   RefineStatus refine{};     ///< what the refiner did at last_seen
   Vec3 velocity = Vec3::Zero();  ///< [m/s] torso centre (W)
@@ -340,7 +343,7 @@ class SubjectTracker {
         free_slot(s);
         continue;
       }
-      predict_slot(s, t, pred_[static_cast<std::size_t>(s)]);
+      predict_slot(s, t, pred_[static_cast<std::size_t>(s)], false);
     }
 
     // Candidates for the assignment: tracked, new, re-entered, coasting and tentative slots.
@@ -356,7 +359,6 @@ class SubjectTracker {
         if (!pose_cost(det_[static_cast<std::size_t>(d)], pred_[static_cast<std::size_t>(s)], c)) continue;
         if (c > gate(elapsed)) continue;
         const Scalar sd = signature_distance(det_sig_[static_cast<std::size_t>(d)], sub.signature, params_.min_signature_limbs);
-        if (std::isfinite(sd) && sd > Scalar(params_.signature_gate_m)) continue;
         allowed_[idx(d, s)] = true;
         cost_[idx(d, s)] = c + (std::isfinite(sd) ? Scalar(params_.signature_weight) * sd : Scalar(0));
         pos_cost_[idx(d, s)] = c;
@@ -419,7 +421,7 @@ class SubjectTracker {
         if (o == s || old.id < 0 || taken[static_cast<std::size_t>(o)] || old.visible()) continue;
         const Scalar elapsed = t - old.last_seen;
         Vec3 a, b;
-        if (!torso_centre(sub.refined, a) || !torso_centre(pred_[static_cast<std::size_t>(o)], b)) continue;
+        if (!torso_centre(sub.measured, a) || !torso_centre(pred_[static_cast<std::size_t>(o)], b)) continue;
         if ((a - b).norm() > Scalar(params_.gate_base_m) + Scalar(params_.max_speed_mps) * elapsed) continue;
         plausible = true;
         const Scalar sd = signature_distance(sub.signature, old.signature, params_.min_signature_limbs);
@@ -430,7 +432,10 @@ class SubjectTracker {
         if (sd < best_d) second_d = best_d, best_d = sd, best = o;
         else if (sd < second_d) second_d = sd;
       }
-      const bool confident = best >= 0 && best_d <= Scalar(params_.reid_signature_m) &&
+      // One decision at confirm_frames, on the most evidence; before it only a clear match.
+      const bool deadline = sub.frames_seen >= params_.confirm_frames;
+      const Scalar threshold = Scalar(deadline ? params_.reid_signature_m : params_.reid_early_signature_m);
+      const bool confident = best >= 0 && best_d <= threshold &&
                              second_d >= best_d + Scalar(params_.reid_margin_m) && !undecided;
       if (confident) {
         adopt(best, s, t);
@@ -439,8 +444,10 @@ class SubjectTracker {
         taken[static_cast<std::size_t>(best)] = true;
         continue;
       }
-      const bool excluded = !plausible || (!undecided && best_d > Scalar(params_.reid_signature_m));
-      if (excluded || sub.frames_seen >= params_.confirm_frames) {
+      // A new id at once when nobody remembered can be here (too far, or another body beyond the
+      // veto); else after confirm_frames, when the evidence stayed ambiguous.
+      const bool excluded = !plausible || (!undecided && best_d > Scalar(params_.signature_exclude_m));
+      if (excluded || deadline) {
         sub.id = next_id_++;
         sub.status = SubjectStatus::new_subject;
         res.outcome[static_cast<std::size_t>(d)] = DetectionOutcome::new_subject;
@@ -494,7 +501,7 @@ class SubjectTracker {
   bool predict(int id, Scalar t, Frame& out) const noexcept {
     const Subject* s = find(id);
     if (s == nullptr || !std::isfinite(t)) return false;
-    predict_slot(static_cast<int>(s - slots_.data()), t, out);
+    predict_slot(static_cast<int>(s - slots_.data()), t, out, true);
     return out.valid.any();
   }
 
@@ -532,19 +539,25 @@ class SubjectTracker {
     const JointMask both = det.valid & pred.valid;
     if (static_cast<int>(both.count()) < std::min(params_.min_joints, static_cast<int>(det.valid.count()))) return false;
     if (both.none()) return false;
-    c = mean_joint_distance(det, pred);
+    std::array<Scalar, kJointCount> d{};
+    int n = 0;
+    for (int j = 0; j < kJointCount; ++j)
+      if (both.test(static_cast<std::size_t>(j)))
+        d[static_cast<std::size_t>(n++)] = (det.positions.col(j) - pred.positions.col(j)).norm();
+    std::nth_element(d.begin(), d.begin() + n / 2, d.begin() + n);  // the median: stereo outliers do not count
+    c = d[static_cast<std::size_t>(n / 2)];
     return std::isfinite(c);
   }
 
-  void predict_slot(int s, Scalar t, Frame& out) const noexcept {
+  void predict_slot(int s, Scalar t, Frame& out, bool use_refiner) const noexcept {
     const Subject& sub = slots_[static_cast<std::size_t>(s)];
     const Scalar elapsed = std::max(Scalar(0), t - sub.last_seen);
     const Scalar tau = Scalar(params_.velocity_decay_s);
     const Vec3 shift = sub.velocity * (tau * (Scalar(1) - std::exp(-elapsed / tau)));
-    out = sub.refined;
+    out = use_refiner ? sub.refined : sub.measured;
     for (int j = 0; j < kJointCount; ++j)
       if (out.valid.test(static_cast<std::size_t>(j))) out.positions.col(j) += shift;
-    if (elapsed <= Scalar(params_.refiner_horizon_s) && elapsed > 0) {
+    if (use_refiner && elapsed <= Scalar(params_.refiner_horizon_s) && elapsed > 0) {
       Frame model;
       if (refiners_[static_cast<std::size_t>(s)].predict(t, model))
         for (int j = 0; j < kJointCount; ++j)
@@ -558,12 +571,12 @@ class SubjectTracker {
     const Frame& m = det_[static_cast<std::size_t>(d)];
     const bool had = sub.frames_seen > 0;
     const Scalar dt = t - sub.last_seen;
-    prev_ = sub.refined;
+    prev_ = sub.measured;
     sub.measured = m;
     sub.refine = refiners_[static_cast<std::size_t>(s)].update(t, m, sub.refined);
     if (!sub.refine.ok() || sub.refined.valid.none()) sub.refined = m;
     Vec3 a, b;
-    if (had && dt > 0 && common_centre(prev_, sub.refined, a, b)) {
+    if (had && dt > 0 && common_centre(prev_, sub.measured, a, b)) {
       Vec3 v = (b - a) / dt;
       const Scalar vmax = Scalar(params_.max_speed_mps);
       if (v.norm() > vmax) v *= vmax / v.norm();
