@@ -8,33 +8,39 @@
 // stable integer id, a status (SubjectStatus), the measured and refined pose and the refiner's
 // prediction. Documented rules (docs/refinement.md, "Several subjects"):
 //
-//  * Prediction. A slot seen at t_s predicts its pose at t as its refined pose shifted by its
-//    centre's velocity v (EMA of the torso centre, clamped to max_speed_mps), the shift
-//    decaying with velocity_decay_s (a person who left the view does not walk on forever):
-//    d = v tau (1 - exp(-(t - t_s) / tau)); within refiner_horizon_s of t_s the slot's own
-//    refiner prediction (Eq. 2-3) replaces the joints it has a model for.
-//  * Cost and gate. cost(detection, slot) = mean distance of the joints valid in both the
-//    detection and the prediction (>= min_joints of them), metres. The pair is allowed when
-//    cost <= gate(t - t_s) = min(max_gate_m, gate_base_m + max_speed_mps (t - t_s)): gate_base_m
-//    covers measurement noise and one frame of limb motion, and a person's centre cannot leave
-//    the prediction faster than a person runs. Body proportions veto a pair whose limb lengths
-//    differ by more than signature_gate_m (median over the limbs), so two people crossing cannot
-//    swap if their bodies differ.
-//  * Assignment. Optimal over all one-to-one assignments (exhaustive: at most 209 for 4 x 4):
-//    first the most pairs, then the least total cost + signature_weight * signature distance.
+//  * Prediction (for the assignment). A slot last seen at t_s predicts its pose at t as its
+//    last measurement shifted by its torso centre's velocity v (EMA over
+//    velocity_time_constant_s of the centre of the hip and shoulders valid in both frames,
+//    clamped to max_speed_mps), the shift levelling off with velocity_decay_s (a person who
+//    left the view does not walk on forever): d = v tau (1 - exp(-(t - t_s) / tau)). The last
+//    measurement, not the refined pose: at start-up the refiner's polynomial (Eq. 2-3 on a few
+//    noisy samples) can be 0.5 m off, the measurement is only noisy. predict() (for the
+//    camera) gives the refiner's model within refiner_horizon_s of t_s, else the shifted
+//    refined pose.
+//  * Cost and gate. cost(detection, slot) = median over the joints valid in both (>= min_joints)
+//    of the joint distance, metres: the median ignores the stereo outliers (0.5 - 2 m on a few
+//    limb joints). The pair is allowed when cost <= gate(t - t_s) = min(max_gate_m, gate_base_m
+//    + max_speed_mps (t - t_s)): gate_base_m covers the measurement noise (about 0.1 - 0.2 m at
+//    5 m) and a frame of limb motion; beyond that a centre cannot leave its prediction faster
+//    than a person runs.
+//  * Assignment. Optimal over all one-to-one assignments (exhaustive; <= 209 for 4 x 4): first
+//    the most pairs, then the least total cost + signature_weight * signature distance.
 //  * Signature. Per slot and limb (kLimbs, 12), the median of the last kSignatureWindow measured
-//    lengths: bone lengths are a per-person constant that does not depend on where the person is,
-//    so it survives an occlusion of any length; the median ignores stereo outliers.
+//    lengths. Bone lengths are a per-person constant, whatever the pose or the place, so they
+//    survive an occlusion of any length; the median ignores stereo outliers. Distance between
+//    two signatures: the median over the limbs of |difference| (signature_distance). A single
+//    frame's signature is too noisy to veto a match (5 m from a 12 cm baseline: median 0.04 m,
+//    p99 0.14 m for the same person), so it only weighs in the cost.
 //  * Re-entry. A slot not seen coasts (status coasting) for coast_time_s, where its own gate
-//    can take it back; then it is dormant: remembered for memory_time_s by its signature and last
-//    place. A detection no slot took starts a tentative track (id -1, status tentative, refined
-//    as usual). It becomes a remembered subject again (same id, status re_entered) when its
-//    accumulated signature is within reid_signature_m of exactly one plausible remembered
-//    subject (plausible: within gate_base_m + max_speed_mps * elapsed of its last place, no cap)
-//    and every other is at least reid_margin_m farther; it gets a new id (status new_subject)
-//    at once when no remembered subject is plausible or all are farther than reid_signature_m,
-//    and after confirm_frames when the evidence stays ambiguous. Ids are never reused and never
-//    change once given.
+//    takes it back by position; then it is dormant: remembered for memory_time_s by signature
+//    and last place. A detection no slot took starts a tentative track (id -1, refined as
+//    usual). Candidates: the remembered subjects not seen now whose last place is within
+//    gate_base_m + max_speed_mps * elapsed (no cap). The track takes a candidate's id back
+//    (status re_entered) when its accumulated signature is within reid_early_signature_m of it
+//    (a clear match, any frame) or within reid_signature_m at confirm_frames (one decision, on
+//    the most evidence), and every other candidate is at least reid_margin_m farther. It gets
+//    a new id at once when there is no candidate or all are farther than signature_exclude_m,
+//    and at confirm_frames otherwise. Ids are never reused and never change once given.
 //  * Capacity (compile time). At most MaxSubjects people followed at once (seen, tentative or
 //    coasting) and 2 MaxSubjects slots, so as many more are remembered (dormant). A new person
 //    beyond MaxSubjects followed is dropped (DetectionOutcome::dropped_no_free_slot); when every
@@ -512,6 +518,7 @@ class SubjectTracker {
     std::array<int, kLimbCount> head{};
   };
 
+  static constexpr int kSignatureRefresh = 8;
   static constexpr std::size_t idx(int d, int s) noexcept { return static_cast<std::size_t>(d * kSlots + s); }
 
   Scalar gate(Scalar elapsed) const noexcept {
@@ -586,7 +593,9 @@ class SubjectTracker {
     sub.detection = d;
     sub.last_seen = t;
     ++sub.frames_seen;
-    // Signature: the median of the last kSignatureWindow measured lengths per limb.
+    // Signature: the last kSignatureWindow measured lengths per limb; their median is refreshed
+    // on every sample while the window fills and for a tentative track (whose decision needs
+    // it), else every kSignatureRefresh samples (a per-person constant: 0.27 s old at most).
     Window& w = windows_[static_cast<std::size_t>(s)];
     const BodySignature<Scalar>& len = det_sig_[static_cast<std::size_t>(d)];
     for (int l = 0; l < kLimbCount; ++l) {
@@ -596,6 +605,17 @@ class SubjectTracker {
         w.head[i] = (w.head[i] + 1) % Subject::kSignatureWindow;
         w.n[i] = std::min(w.n[i] + 1, Subject::kSignatureWindow);
       }
+    }
+    if (sub.status == SubjectStatus::tentative || sub.frames_seen <= Subject::kSignatureWindow ||
+        sub.frames_seen % kSignatureRefresh == 0)
+      refresh_signature(s);
+  }
+
+  void refresh_signature(int s) noexcept {
+    Subject& sub = slots_[static_cast<std::size_t>(s)];
+    const Window& w = windows_[static_cast<std::size_t>(s)];
+    for (int l = 0; l < kLimbCount; ++l) {
+      const auto i = static_cast<std::size_t>(l);
       if (w.n[i] < params_.min_signature_samples) {
         sub.signature[i] = std::numeric_limits<Scalar>::quiet_NaN();
         continue;
@@ -635,6 +655,7 @@ class SubjectTracker {
       }
     }
     free_slot(s);
+    refresh_signature(o);
   }
 
   void free_slot(int s) noexcept {
