@@ -1,1 +1,2 @@
 act_add_example(example_refinement main.cpp)
+act_add_example(example_subjects subjects.cpp)
