@@ -538,6 +538,36 @@ void test_pipeline() {
   ACT_CHECK(ok >= 12);
   ACT_CHECK(mean_joint_distance(res.world, pose) < 0.12);
 
+  // Every detected person to 3D (the multi-person tracker's input, act/refinement/subject_tracker.hpp):
+  // for the main subject, reconstruct_person() is exactly the pipeline's own result.
+  {
+    SkeletonFrame<double> w;
+    KeypointDepths d{};
+    ACT_CHECK(pipe.reconstruct_person(0, w, &d));
+    ACT_CHECK(w.valid == res.world.valid);
+    bool same = true;
+    for (int j = 0; j < kJointCount; ++j)
+      if (w.valid.test(static_cast<std::size_t>(j))) same = same && w.positions.col(j) == res.world.positions.col(j);
+    ACT_CHECK(same);
+    ACT_CHECK(!pipe.reconstruct_person(1, w));  // one person detected
+    ACT_CHECK(w.valid.none());
+    // Two people reported (the second: the same keypoints, less sure): the main subject is the
+    // first and both reconstruct; a failed frame leaves nothing to reconstruct.
+    Person2D second = gt;
+    second.confidence.fill(0.5f);
+    FixedKeypointDetector two;
+    two.set(std::vector<Person2D>{second, gt});
+    SkeletonPipeline pipe2(cam, two, {}, T_BC);
+    SkeletonResult r2;
+    ACT_CHECK(pipe2.process(pr.left, pr.right, T_WB, r2) == FrameStatus::ok && r2.people == 2);
+    SkeletonFrame<double> w0, w1;
+    ACT_CHECK(pipe2.reconstruct_person(0, w0) && pipe2.reconstruct_person(1, w1));
+    ACT_CHECK(w1.valid == r2.world.valid && w0.valid.count() >= 12);
+    ACT_CHECK(mean_joint_distance(w0, pose) < 0.12);
+    ACT_CHECK(pipe2.process(cv::Mat(), pr.right, T_WB, r2) == FrameStatus::empty_image);
+    ACT_CHECK(!pipe2.reconstruct_person(0, w0));
+  }
+
   // Warm frames allocate nothing (operator new) and keep their buffers.
   ACT_CHECK(pipe.process(pr.left, pr.right, T_WB, res) == FrameStatus::ok);
   const void* grey = pipe.grey_left().data;

@@ -22,6 +22,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace act::perception {
@@ -88,6 +89,7 @@ class SkeletonPipeline {
     out.keypoints = Person2D{};
     for (auto& d : out.depth) d = KeypointDepthSample{};
     out.rectify_s = out.detect_s = out.depth_s = 0;
+    detected_ = false;
     out.status = check(left, right);
     if (out.status != FrameStatus::ok) return out.status;
     const double t0 = steady_s();
@@ -108,8 +110,45 @@ class SkeletonPipeline {
     const int who = main_subject(people_);
     if (who < 0) return out.status = FrameStatus::no_person;
     out.keypoints = people_[static_cast<std::size_t>(who)];
-    const Person2D& kp = out.keypoints;
+    detected_ = true;
+    T_WB_ = T_WB;
+    if (!reconstruct(out.keypoints, T_WB, out.depth, out.camera, out.world)) return out.status = FrameStatus::wrong_type;
+    out.depth_s = steady_s() - t2;
+    return out.status = FrameStatus::ok;
+  }
 
+  /// The 3D skeleton (W) of person `i` of people() of the last process() call, from the same
+  /// rectified pair and drone pose, by the same steps as the main subject (depth at the
+  /// keypoints, Eq. 1, R -> W): the input of a multi-person tracker
+  /// (act/refinement/subject_tracker.hpp). False (world all-invalid) when the last process()
+  /// did not get as far as a detected person, or i is out of range. For the main subject it
+  /// gives exactly SkeletonResult::world. probes() then describes this person. Never throws.
+  bool reconstruct_person(std::size_t i, SkeletonFrame<double>& world, KeypointDepths* depth = nullptr) noexcept {
+    world.valid.reset();
+    world.positions.setConstant(std::numeric_limits<double>::quiet_NaN());
+    if (!detected_ || i >= people_.size()) return false;
+    KeypointDepths& d = depth != nullptr ? *depth : person_depth_;
+    for (auto& x : d) x = KeypointDepthSample{};
+    return reconstruct(people_[i], T_WB_, d, person_camera_, world);
+  }
+
+  const StereoCamera& camera() const noexcept { return cam_; }
+  /// Where the last frame's depths were read: the keypoints, but for the head (see
+  /// SkeletonPipelineParams::head_probe_fraction).
+  const KeypointPixels& probes() const noexcept { return probe_; }
+  const cv::Mat& rectified_left() const noexcept { return left_rect_; }
+  const cv::Mat& rectified_right() const noexcept { return right_rect_; }
+  const cv::Mat& grey_left() const noexcept { return left_grey_; }
+  /// The full-frame disparity (CV_16S, 16 x px) when params.full_frame, else empty.
+  const cv::Mat& disparity() const noexcept { return disp_; }
+  const KeypointDepthEstimator& estimator() const noexcept { return est_; }
+  const std::vector<Person2D>& people() const noexcept { return people_; }
+
+ private:
+  /// Depth at the keypoints of kp, Eq. 1 and R -> W (process() for the main subject,
+  /// reconstruct_person() for any other). False when OpenCV threw.
+  bool reconstruct(const Person2D& kp, const Transform<double, frame::W, frame::B>& T_WB, KeypointDepths& depth,
+                   SkeletonFrame<double>& camera, SkeletonFrame<double>& world) noexcept {
     JointMask use;
     for (int j = 0; j < kJointCount; ++j) {
       const auto ju = static_cast<std::size_t>(j);
@@ -128,45 +167,31 @@ class SkeletonPipeline {
     try {
       if (p_.full_frame) {
         est_.compute_full(left_grey_, right_grey_, disp_);
-        est_.sample(disp_, probe_, use, cam_, out.depth);
+        est_.sample(disp_, probe_, use, cam_, depth);
       } else {
-        est_.compute_at_keypoints(left_grey_, right_grey_, probe_, use, cam_, out.depth);
+        est_.compute_at_keypoints(left_grey_, right_grey_, probe_, use, cam_, depth);
       }
     } catch (const cv::Exception&) {
-      return out.status = FrameStatus::wrong_type;
+      return false;
     }
-    reject_far_from_body(out.depth);
+    reject_far_from_body(depth);
     const Transform<double, frame::W, frame::R> T_WR = cam_.rectified_to_world(T_WB, T_BC_);
     for (int j = 0; j < kJointCount; ++j) {
       const auto ju = static_cast<std::size_t>(j);
       const Joint joint = static_cast<Joint>(j);
-      if (out.depth[ju].status != DepthStatus::ok) {
-        out.camera.invalidate(joint);
-        out.world.invalidate(joint);
+      if (depth[ju].status != DepthStatus::ok) {
+        camera.invalidate(joint);
+        world.invalidate(joint);
         continue;
       }
       // Eq. 1 at the keypoint itself, with the depth read at its probe.
-      const Eigen::Vector3d p_R = cam_.back_project<double>(kp.pixel[ju].x, kp.pixel[ju].y, out.depth[ju].depth);
-      out.camera.set(joint, p_R);
-      out.world.set(joint, T_WR.apply(p_R));
+      const Eigen::Vector3d p_R = cam_.back_project<double>(kp.pixel[ju].x, kp.pixel[ju].y, depth[ju].depth);
+      camera.set(joint, p_R);
+      world.set(joint, T_WR.apply(p_R));
     }
-    out.depth_s = steady_s() - t2;
-    return out.status = FrameStatus::ok;
+    return true;
   }
 
-  const StereoCamera& camera() const noexcept { return cam_; }
-  /// Where the last frame's depths were read: the keypoints, but for the head (see
-  /// SkeletonPipelineParams::head_probe_fraction).
-  const KeypointPixels& probes() const noexcept { return probe_; }
-  const cv::Mat& rectified_left() const noexcept { return left_rect_; }
-  const cv::Mat& rectified_right() const noexcept { return right_rect_; }
-  const cv::Mat& grey_left() const noexcept { return left_grey_; }
-  /// The full-frame disparity (CV_16S, 16 x px) when params.full_frame, else empty.
-  const cv::Mat& disparity() const noexcept { return disp_; }
-  const KeypointDepthEstimator& estimator() const noexcept { return est_; }
-  const std::vector<Person2D>& people() const noexcept { return people_; }
-
- private:
   FrameStatus check(const cv::Mat& l, const cv::Mat& r) const noexcept {
     if (l.empty() || r.empty()) return FrameStatus::empty_image;
     if (l.size() != r.size() || l.size() != cam_.image_size()) return FrameStatus::size_mismatch;
@@ -201,6 +226,10 @@ class SkeletonPipeline {
   KeypointDepthEstimator est_;
   std::vector<Person2D> people_;
   KeypointPixels probe_{};
+  bool detected_ = false;  // the last process() got as far as a detected person
+  Transform<double, frame::W, frame::B> T_WB_{};
+  KeypointDepths person_depth_{};
+  SkeletonFrame<double> person_camera_;
   cv::Mat left_rect_, right_rect_, left_grey_, right_grey_, disp_;
 };
 
