@@ -41,6 +41,13 @@ if(ACT_BUILD_TESTS)
       set_tests_properties(${_t} PROPERTIES FIXTURES_REQUIRED "act_perceive_seq;act_tiny_onnx" FIXTURES_SETUP ${_t}
                            LABELS "perception;app" PASS_REGULAR_EXPRESSION "3 frames")
     endforeach()
+    # Every detected person through the identity tracker (--subjects): the CSV has its header and
+    # the summary counts the ids.
+    add_test(NAME act_perceive_subjects
+             COMMAND act_perceive --left ${_d}/left_%03d.png --right ${_d}/right_%03d.png --calib ${_d}/calibration.yml
+                     --model ${_onnx}/tiny_openpose_coco.onnx --subjects ${_d}/subjects.csv)
+    set_tests_properties(act_perceive_subjects PROPERTIES FIXTURES_REQUIRED "act_perceive_seq;act_tiny_onnx"
+                         LABELS "perception;app" PASS_REGULAR_EXPRESSION "3 frames.*subject ids: ")
     add_test(NAME act_perceive_replay_same
              COMMAND ${CMAKE_COMMAND} -E compare_files ${_d}/run_posed.csv ${_d}/recording.csv)
     set_tests_properties(act_perceive_replay_same PROPERTIES FIXTURES_REQUIRED "act_perceive_run_posed;act_perceive_recording"

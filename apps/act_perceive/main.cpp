@@ -8,6 +8,10 @@
 //     when it has one, else --mount-pitch-deg. drone.csv: frame,x,y,z,qw,qx,qy,qz (W, body FLU), one
 //     line per frame; without it W is the body frame at the first frame.
 //     Writes one CSV row per frame and joint and an annotated video of the rectified left view.
+//     --subjects FILE: every person the detector found goes to 3D and through the multi-person
+//     tracker (act/refinement/subject_tracker.hpp, up to 4 people): one row per frame and
+//     followed subject (id, status, hip, joints). Times: the recording's capture times; videos
+//     and image sequences: the video's frame rate, 25 fps when it has none.
 //   act_perceive --recording DIR --model pose.onnx [--calib rig.yml] [...]
 //     Replays a stereo recording (StereoRecorder's layout, docs/perception.md "Stereo sources")
 //     through the same pipeline: the calibration defaults to DIR/calibration.yml and the drone
@@ -28,6 +32,7 @@
 #include <act/perception/stereo_recorder.hpp>
 #include <act/perception/stereo_renderer.hpp>
 #include <act/perception/stereo_replay.hpp>
+#include <act/refinement/subject_tracker.hpp>
 
 #include <act_apps/cli.hpp>
 #include <act_apps/clips.hpp>
@@ -40,6 +45,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -47,6 +53,8 @@
 #include <map>
 #include <memory>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include "scene.hpp"
 
@@ -110,7 +118,7 @@ std::map<int, Transform<double, frame::W, frame::B>> read_poses(const std::strin
 }
 
 struct RunOptions {
-  std::string left, right, recording, calib, calib2, model, config, layout, poses, csv, video;
+  std::string left, right, recording, calib, calib2, model, config, layout, poses, csv, video, subjects;
   double t_scale = 1.0, mount_pitch_deg = 0;
   bool pitch_given = false, full_frame = false;
 };
@@ -199,6 +207,17 @@ int run(RunOptions o) {
     if (!out) throw ParseError(o.csv, 0, "cannot write");
     write_csv_header(out);
   }
+  std::ofstream subj;
+  act::refinement::SubjectTracker<double, 4> tracker;
+  act::refinement::SubjectTracker<double, 4>::Input people_3d;
+  int subject_ids = 0;
+  double fps = 25;
+  if (!o.subjects.empty()) {
+    subj.open(o.subjects);
+    if (!subj) throw ParseError(o.subjects, 0, "cannot write");
+    subj << "frame,t_s,id,status,hip_x,hip_y,hip_z,joints\n";
+    if (!replay && L.get(cv::CAP_PROP_FPS) > 0) fps = L.get(cv::CAP_PROP_FPS);
+  }
   cv::VideoWriter vw;
   StereoFrame sf;
   cv::Mat ann;
@@ -236,6 +255,30 @@ int run(RunOptions o) {
       }
       vw.write(ann);
     }
+    if (subj) {  // every person to 3D, then identities (after the video: probes() now follow the last person)
+      people_3d.clear();
+      SkeletonFrame<double> w;
+      // the most confident people first: capacity keeps them
+      std::vector<std::pair<float, std::size_t>> order;
+      for (std::size_t i = 0; res.status == FrameStatus::ok && i < pipe.people().size(); ++i) {
+        float c = 0;
+        for (float x : pipe.people()[i].confidence) c += x;
+        order.emplace_back(-c, i);
+      }
+      std::sort(order.begin(), order.end());
+      for (const auto& [c, i] : order)
+        if (pipe.reconstruct_person(i, w) && w.valid.any()) people_3d.push(w);
+      const double t = replay ? sf.capture_time_s() : frame / fps;
+      const auto tr = tracker.update(t, people_3d);
+      subject_ids += tr.new_subjects;
+      if (tr.dropped_overflow > 0) std::cerr << "frame " << frame << ": " << tr.dropped_overflow << " people beyond 4 ignored\n";
+      for (const auto& s : tracker.subjects()) {
+        if (!s.followed()) continue;
+        const Eigen::Vector3d hip = s.refined.position(Joint::hip);
+        subj << frame << ',' << t << ',' << s.id << ',' << act::refinement::to_string(s.status) << ',' << hip.x() << ','
+             << hip.y() << ',' << hip.z() << ',' << s.refined.valid.count() << '\n';
+      }
+    }
     ++frame;
   }
   if (no_pose > 0)
@@ -243,7 +286,8 @@ int run(RunOptions o) {
               << " near their capture time: kept the last one\n";
   std::cout << "act_perceive: " << frame << " frames, " << ok_frames << " with a person, " << joints
             << " joints with a 3D position" << (replay ? ", from the recording " + o.recording : std::string())
-            << (o.csv.empty() ? "" : ", CSV: " + o.csv) << (o.video.empty() ? "" : ", video: " + o.video) << "\n";
+            << (o.csv.empty() ? "" : ", CSV: " + o.csv) << (o.video.empty() ? "" : ", video: " + o.video)
+            << (o.subjects.empty() ? "" : ", " + std::to_string(subject_ids) + " subject ids: " + o.subjects) << "\n";
   return frame > 0 ? 0 : 1;
 }
 
@@ -441,6 +485,8 @@ int main(int argc, char** argv) {
   auto* pitch_opt = app.add_option("--mount-pitch-deg", o.mount_pitch_deg, "camera pitch on the body (up positive), when the calibration has no R_BC/t_BC")
                         ->check(act::apps::finite_range(-90, 90, "deg"));
   app.add_option("--csv", o.csv, "output: one row per frame and joint")->check(act::apps::output_file());
+  app.add_option("--subjects", o.subjects, "output: every detected person through the identity tracker, one row per frame and subject")
+      ->check(act::apps::output_file());
   app.add_option("--video", o.video, "output: annotated rectified left view (MJPG .avi)")->check(act::apps::output_file());
   app.add_flag("--full-frame", o.full_frame, "full-frame SGBM instead of the keypoint fast path");
   auto* demo_cmd = app.add_subcommand("demo", "render a synthetic stereo sequence and write the docs figures");
