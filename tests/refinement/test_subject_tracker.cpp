@@ -308,6 +308,19 @@ void test_errors_and_allocation() {
   ACT_CHECK(tr.update(std::numeric_limits<double>::quiet_NaN(), in).code == act::refinement::TrackCode::rejected_non_finite_time);
   ACT_CHECK(tr.update(0.5, in).outcome[0] == DetectionOutcome::not_processed);
   ACT_CHECK(act::refinement::to_string(SubjectStatus::re_entered) == "re_entered");
+  {  // float compiles and tracks
+    act::refinement::SubjectTracker<float, 2> ft;
+    act::refinement::Detections<float, 2> fin;
+    int seen = 0;
+    for (std::size_t k = 0; k < 30; ++k) {
+      fin.clear();
+      fin.push(a.frames[k].cast<float>());
+      fin.push(b.frames[k].cast<float>());
+      const auto r = ft.update(static_cast<float>(a.times[k]), fin);
+      seen += r.visible;
+    }
+    ACT_CHECK(seen == 60 && ft.subject_count() == 2);
+  }
   ACT_CHECK(act::refinement::to_string(DetectionOutcome::dropped_no_free_slot) == "dropped_no_free_slot");
 
   // No allocation per frame, through every path: crossing, B out and back (re-identified),
