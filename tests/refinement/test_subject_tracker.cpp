@@ -203,6 +203,27 @@ void test_bad_joints() {
   ACT_CHECK(run.truth_id[2] == -1);
 }
 
+void test_split_body() {
+  // OpenPose sometimes splits one body into two partial people: every 5th frame A also comes as
+  // a second detection with its legs only (2 cm off). Not a new person, and A keeps its id.
+  const auto [a, b] = crossing(1.1, 0.3);
+  Run run(3);
+  int dup = 0, news = 0;
+  for (std::size_t k = 0; k < std::min(a.size(), b.size()); ++k) {
+    Frame legs;
+    for (auto j : {act::Joint::hip, act::Joint::left_knee, act::Joint::right_knee, act::Joint::left_foot, act::Joint::right_foot})
+      legs.set(j, a.frames[k].position(j) + Eigen::Vector3d(0.02, 0, 0));
+    const auto r = run.step(a.times[k], {&a.frames[k], &b.frames[k], k % 5 == 4 ? &legs : nullptr});
+    for (int d = 0; d < r.detections; ++d) {
+      dup += r.outcome[static_cast<std::size_t>(d)] == DetectionOutcome::dropped_duplicate;
+      news += r.outcome[static_cast<std::size_t>(d)] == DetectionOutcome::new_subject;
+    }
+  }
+  std::printf("split body: %d partial copies dropped as duplicates, %d new ids, switches %d\n", dup, news, run.switches);
+  ACT_CHECK(dup == static_cast<int>(std::min(a.size(), b.size()) / 5));
+  ACT_CHECK(news == 2 && run.switches == 0 && run.truth_id[2] == -1);
+}
+
 void test_third_person() {
   const auto [a, b] = crossing(1.1, 0.3);
   const Seq c = moved(walker(0.92), 0, {0.5, -8, 0});  // walks north from the south
@@ -365,6 +386,7 @@ int main() {
   test_reentry(8.0, 11.0, DetectionOutcome::re_identified);  // > coast_time_s: back by body proportions
   test_leaves_for_good();
   test_bad_joints();
+  test_split_body();
   test_third_person();
   test_capacity();
   test_one_refiner_per_subject();

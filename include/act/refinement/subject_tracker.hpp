@@ -41,6 +41,9 @@
 //    the most evidence), and every other candidate is at least reid_margin_m farther. It gets
 //    a new id at once when there is no candidate or all are farther than signature_exclude_m,
 //    and at confirm_frames otherwise. Ids are never reused and never change once given.
+//  * Split bodies. OpenPose's association can split one body into two partial people; a
+//    detection no slot took that lies within duplicate_m (cost) of a subject given a detection
+//    in this update is part of that subject and is dropped (dropped_duplicate), not a new person.
 //  * Capacity (compile time). At most MaxSubjects people followed at once (seen, tentative or
 //    coasting) and 2 MaxSubjects slots, so as many more are remembered (dormant). A new person
 //    beyond MaxSubjects followed is dropped (DetectionOutcome::dropped_no_free_slot); when every
@@ -186,6 +189,10 @@ class SubjectTracker {
     // Unmatched detections start tentative tracks (or are dropped when no slot is free).
     for (int d = 0; d < nd; ++d) {
       if (!usable[static_cast<std::size_t>(d)] || best_[static_cast<std::size_t>(d)] >= 0) continue;
+      if (duplicate_of_seen(d, taken)) {  // OpenPose can split one body into two partial people
+        res.outcome[static_cast<std::size_t>(d)] = DetectionOutcome::dropped_duplicate;
+        continue;
+      }
       const int s = free_slot_index(taken, res);
       if (s < 0) {
         res.outcome[static_cast<std::size_t>(d)] = DetectionOutcome::dropped_no_free_slot;
@@ -266,7 +273,9 @@ class SubjectTracker {
     }
     for (int d = 0; d < nd; ++d) {
       const DetectionOutcome o = res.outcome[static_cast<std::size_t>(d)];
-      if (o == DetectionOutcome::dropped_too_few_joints || o == DetectionOutcome::dropped_no_free_slot) ++res.dropped;
+      if (o == DetectionOutcome::dropped_too_few_joints || o == DetectionOutcome::dropped_no_free_slot ||
+          o == DetectionOutcome::dropped_duplicate)
+        ++res.dropped;
     }
     res.dropped += res.dropped_overflow;
     return res;
@@ -450,6 +459,19 @@ class SubjectTracker {
   void free_slot(int s) noexcept {
     slots_[static_cast<std::size_t>(s)] = Subject{};
     windows_[static_cast<std::size_t>(s)] = Window{};
+  }
+
+  /// Detection d lies within duplicate_m (cost) of a slot that already has a detection now: of its
+  /// prediction (a matched slot) or of its measurement (a track started now).
+  bool duplicate_of_seen(int d, const std::array<bool, kSlots>& taken) const noexcept {
+    for (int s = 0; s < kSlots; ++s) {
+      const Subject& sub = slots_[static_cast<std::size_t>(s)];
+      if (!taken[static_cast<std::size_t>(s)] || sub.detection < 0) continue;
+      const Frame& ref = sub.frames_seen > 1 ? pred_[static_cast<std::size_t>(s)] : sub.measured;
+      Scalar c;
+      if (pose_cost(det_[static_cast<std::size_t>(d)], ref, c) && c <= Scalar(params_.duplicate_m)) return true;
+    }
+    return false;
   }
 
   /// -1 when MaxSubjects people are already followed (seen, tentative or coasting); else an

@@ -52,6 +52,7 @@ enum class DetectionOutcome : std::uint8_t {
   new_subject,             ///< started a subject with a new id
   dropped_too_few_joints,  ///< fewer than min_joints finite valid joints: ignored
   dropped_no_free_slot,    ///< every slot holds a subject being tracked or coasting: ignored
+  dropped_duplicate,       ///< within duplicate_m of a subject already given a detection now (a body split in two): ignored
   not_processed,           ///< the whole update was rejected (see TrackCode)
 };
 
@@ -81,6 +82,7 @@ constexpr std::string_view to_string(DetectionOutcome o) noexcept {
     case DetectionOutcome::new_subject: return "new_subject";
     case DetectionOutcome::dropped_too_few_joints: return "dropped_too_few_joints";
     case DetectionOutcome::dropped_no_free_slot: return "dropped_no_free_slot";
+    case DetectionOutcome::dropped_duplicate: return "dropped_duplicate";
     case DetectionOutcome::not_processed: return "not_processed";
   }
   return "unknown";
@@ -116,6 +118,7 @@ struct SubjectTrackerParams {
   double velocity_time_constant_s = 0.3;  ///< [s] EMA of the centre's velocity (> 0)
   double velocity_decay_s = 1.0;      ///< [s] tau: a lost subject's predicted shift levels off (> 0)
   int min_joints = 3;                 ///< finite valid joints a detection needs, and joints a cost needs ([1, 13])
+  double duplicate_m = 0.25;          ///< [m] an unmatched detection this close (cost) to a subject seen now is part of it (> 0)
   double signature_weight = 0.5;      ///< position cost per metre of single-frame signature distance (>= 0)
   double signature_exclude_m = 0.10;  ///< [m] a tentative track this far from every remembered body is new at once (> 0)
   int min_signature_limbs = 6;        ///< limbs a signature distance needs ([1, 12])
@@ -140,6 +143,7 @@ struct SubjectTrackerParams {
     if (!(velocity_decay_s > 0)) throw InvalidParameter("SubjectTrackerParams::velocity_decay_s", "must be > 0");
     if (min_joints < 1 || min_joints > kJointCount)
       throw InvalidParameter("SubjectTrackerParams::min_joints", "must be in [1, 13]");
+    if (!(duplicate_m > 0)) throw InvalidParameter("SubjectTrackerParams::duplicate_m", "must be > 0");
     if (!(signature_exclude_m > 0)) throw InvalidParameter("SubjectTrackerParams::signature_exclude_m", "must be > 0");
     if (!(signature_weight >= 0 && std::isfinite(signature_weight)))
       throw InvalidParameter("SubjectTrackerParams::signature_weight", "must be finite and >= 0");
