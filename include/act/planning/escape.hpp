@@ -25,6 +25,11 @@
 //                          predicts (never more than r_s), so the number it reports is proven.
 // The candidates are a fixed table: no allocation, noexcept, a bounded number of checks
 // (at most directions x durations x 2 certified dynamics checks).
+// Several people (subjects.hpp, issue 14): every function also takes a SubjectSet; a plan's
+// distance is then the minimum over the subjects (each with its own predicted motion), the
+// escape maximises that minimum, leaves "away" from the nearest subject and keeps facing the
+// first one (the filmed subject). With one subject the numbers are those of the single
+// subject overloads, bit for bit (these call the set versions with a one-subject set).
 #pragma once
 
 #include <act/core/error.hpp>
@@ -58,8 +63,8 @@ namespace detail {
 /// The squared distance of predicted_clearance's sample k (of `samples` over the horizon):
 /// one normalised time, the three axes' Horner sums. The one expression every sample of the
 /// forecast uses, so a subset of samples bounds the full minimum exactly.
-template <typename S>
-S clearance_sample2(const MinSnapSegment<S>& seg, S t0, const SubjectPrediction<S>& subject, S horizon, int samples,
+template <typename S, int N>
+S clearance_sample2(const MinSnapSegment<S>& seg, S t0, const SubjectSet<S, N>& subjects, S horizon, int samples,
                     int k) noexcept {
   const S T = seg.duration();
   const auto& cx = seg.axis(axis_x).c;
@@ -73,26 +78,44 @@ S clearance_sample2(const MinSnapSegment<S>& seg, S t0, const SubjectPrediction<
     y = y * tau + cy[j];
     z = z * tau + cz[j];
   }
-  const Vec3<S> s = subject.at(t);
-  return (x - s.x()) * (x - s.x()) + (y - s.y()) * (y - s.y()) + (z - s.z()) * (z - s.z());
+  S best = std::numeric_limits<S>::infinity();
+  for (int i = 0; i < subjects.size(); ++i) {
+    const Vec3<S> s = subjects[i].at(t);
+    const S d2 = (x - s.x()) * (x - s.x()) + (y - s.y()) * (y - s.y()) + (z - s.z()) * (z - s.z());
+    best = i == 0 ? d2 : std::min(best, d2);
+  }
+  return best;
 }
 
-/// The sample times of a forecast over [0, horizon] and the subject's predicted centre at
+/// The sample times of a forecast over [0, horizon] and each subject's predicted centre at
 /// each (the same expressions as clearance_sample2), computed once for many candidates.
 template <typename S>
 struct ForecastGrid {
   static constexpr int kMaxSamples = 64;
   int samples = 0;
+  int subjects = 0;
   std::array<S, kMaxSamples + 1> t{};
-  std::array<Vec3<S>, kMaxSamples + 1> subject{};
-  bool set(const SubjectPrediction<S>& s, S horizon, int n) noexcept {
+  std::array<std::array<Vec3<S>, kMaxSamples + 1>, kMaxSubjects> subject{};  ///< [subject][sample]
+  template <int N>
+  bool set(const SubjectSet<S, N>& s, S horizon, int n) noexcept {
+    static_assert(N <= kMaxSubjects, "at most kMaxSubjects subjects");
     if (n < 1 || n > kMaxSamples) return false;
     samples = n;
-    for (int k = 0; k <= n; ++k) {
-      t[k] = horizon * S(k) / S(n);
-      subject[k] = s.at(t[k]);
-    }
+    subjects = s.size();
+    for (int k = 0; k <= n; ++k) t[k] = horizon * S(k) / S(n);
+    for (int i = 0; i < subjects; ++i)
+      for (int k = 0; k <= n; ++k) subject[static_cast<std::size_t>(i)][k] = s[i].at(t[k]);
     return true;
+  }
+  /// The smallest squared distance from (x, y, z) to the subjects at sample k.
+  S min2(S x, S y, S z, int k) const noexcept {
+    S best = std::numeric_limits<S>::infinity();
+    for (int i = 0; i < subjects; ++i) {
+      const Vec3<S>& s = subject[static_cast<std::size_t>(i)][k];
+      const S d2 = (x - s.x()) * (x - s.x()) + (y - s.y()) * (y - s.y()) + (z - s.z()) * (z - s.z());
+      best = i == 0 ? d2 : std::min(best, d2);
+    }
+    return best;
   }
 };
 
@@ -118,8 +141,7 @@ S grid_sample2(const MinSnapSegment<S>& seg, const Vec3<S>& end, const ForecastG
       z = z * tau + cz[j];
     }
   }
-  const Vec3<S>& s = g.subject[k];
-  return (x - s.x()) * (x - s.x()) + (y - s.y()) * (y - s.y()) + (z - s.z()) * (z - s.z());
+  return g.min2(x, y, z, k);
 }
 
 /// The segment's position at tau = 1 by the Horner sums of clearance_sample2.
@@ -180,9 +202,15 @@ void grid_all2(const MinSnapSegment<S>& seg, const std::array<S, ForecastGrid<S>
       z[k] = z[k] * tau[k] + cz[j];
     }
   for (int k = 0; k < n; ++k) {
-    const Vec3<S>& s = g.subject[k];
+    const Vec3<S>& s = g.subject[0][k];
     d2[k] = (x[k] - s.x()) * (x[k] - s.x()) + (y[k] - s.y()) * (y[k] - s.y()) + (z[k] - s.z()) * (z[k] - s.z());
   }
+  for (int i = 1; i < g.subjects; ++i)
+    for (int k = 0; k < n; ++k) {
+      const Vec3<S>& s = g.subject[static_cast<std::size_t>(i)][k];
+      d2[k] = std::min(d2[k], (x[k] - s.x()) * (x[k] - s.x()) + (y[k] - s.y()) * (y[k] - s.y()) +
+                                  (z[k] - s.z()) * (z[k] - s.z()));
+    }
 }
 }  // namespace detail
 
@@ -193,12 +221,14 @@ void grid_all2(const MinSnapSegment<S>& seg, const std::array<S, ForecastGrid<S>
 /// samples (and the last): a subset, so its minimum bounds the full one from above, with the
 /// same final distance (exact pruning for a search). The hot loop of an unsafe frame: one
 /// normalised time per sample, the three axes' Horner sums, squared distances.
-template <typename S>
-ClearanceForecast<S> predicted_clearance(const MinSnapSegment<S>& seg, S t0, const SubjectPrediction<S>& subject,
+/// Against several subjects: the distance to the nearest of them at each sample (an empty set:
+/// infinite clearance).
+template <typename S, int N>
+ClearanceForecast<S> predicted_clearance(const MinSnapSegment<S>& seg, S t0, const SubjectSet<S, N>& subjects,
                                          S horizon, int samples = 40, int stride = 1, int* argmin = nullptr) noexcept {
   S best2 = std::numeric_limits<S>::infinity(), last2 = best2;
   for (int k = 0;; k = std::min(k + std::max(stride, 1), samples)) {
-    last2 = detail::clearance_sample2(seg, t0, subject, horizon, samples, k);
+    last2 = detail::clearance_sample2(seg, t0, subjects, horizon, samples, k);
     if (last2 < best2 && argmin != nullptr) *argmin = k;
     best2 = std::min(best2, last2);
     if (k == samples) break;
@@ -209,16 +239,35 @@ ClearanceForecast<S> predicted_clearance(const MinSnapSegment<S>& seg, S t0, con
   return f;
 }
 
-/// Same for a drone that holds `position` (no segment to fly).
+/// One subject (the paper's case).
 template <typename S>
-ClearanceForecast<S> predicted_clearance(const Vec3<S>& position, const SubjectPrediction<S>& subject, S horizon,
+ClearanceForecast<S> predicted_clearance(const MinSnapSegment<S>& seg, S t0, const SubjectPrediction<S>& subject,
+                                         S horizon, int samples = 40, int stride = 1, int* argmin = nullptr) noexcept {
+  return predicted_clearance(seg, t0, SubjectSet<S, 1>(subject), horizon, samples, stride, argmin);
+}
+
+/// Same for a drone that holds `position` (no segment to fly), against several subjects.
+template <typename S, int N>
+ClearanceForecast<S> predicted_clearance(const Vec3<S>& position, const SubjectSet<S, N>& subjects, S horizon,
                                          int samples = 40) noexcept {
   ClearanceForecast<S> f;
   for (int k = 0; k <= samples; ++k) {
-    f.final = (position - subject.at(horizon * S(k) / S(samples))).norm();
+    S d = std::numeric_limits<S>::infinity();
+    for (int i = 0; i < subjects.size(); ++i) {
+      const S di = (position - subjects[i].at(horizon * S(k) / S(samples))).norm();
+      d = i == 0 ? di : std::min(d, di);
+    }
+    f.final = d;
     f.minimum = std::min(f.minimum, f.final);
   }
   return f;
+}
+
+/// One subject.
+template <typename S>
+ClearanceForecast<S> predicted_clearance(const Vec3<S>& position, const SubjectPrediction<S>& subject, S horizon,
+                                         int samples = 40) noexcept {
+  return predicted_clearance(position, SubjectSet<S, 1>(subject), horizon, samples);
 }
 
 template <typename S>
@@ -307,13 +356,31 @@ class EscapePlanner {
   /// (ClearanceForecast::better_than).
   EscapeStatus plan(const DroneState<S>& start, const SubjectPrediction<S>& subject, S wanted,
                     EscapeOutput<S>& out) const noexcept {
+    return plan(start, SubjectSet<S, 1>(subject), wanted, out);
+  }
+
+  /// The escape from every subject of `subjects` (see the file comment): the clearance of a
+  /// candidate is its distance to the nearest subject; element 0 is the one it keeps facing.
+  /// An empty set: invalid_input.
+  template <int N>
+  EscapeStatus plan(const DroneState<S>& start, const SubjectSet<S, N>& subjects, S wanted,
+                    EscapeOutput<S>& out) const noexcept {
+    static_assert(N <= kMaxSubjects, "at most kMaxSubjects subjects");
     out = EscapeOutput<S>{};
-    if (!start.all_finite() || !subject.all_finite() || !std::isfinite(wanted)) return out.status = EscapeStatus::invalid_input;
-    // Away from the subject in the horizontal plane; if the subject is right above or
+    if (!start.all_finite() || subjects.empty() || !subjects.all_finite() || !std::isfinite(wanted))
+      return out.status = EscapeStatus::invalid_input;
+    // Away from the nearest subject in the horizontal plane; if it is right above or
     // below, away from where it is going, else east.
-    Vec3<S> away = start.position - subject.position;
+    int nearest = 0;
+    for (int i = 1; i < subjects.size(); ++i)
+      if ((start.position - subjects[i].position).squaredNorm() <
+          (start.position - subjects[nearest].position).squaredNorm())
+        nearest = i;
+    const SubjectPrediction<S>& near = subjects[nearest];
+    const SubjectPrediction<S>& filmed = subjects[0];
+    Vec3<S> away = start.position - near.position;
     away.z() = S(0);
-    if (away.norm() < S(1e-6)) away = Vec3<S>(-subject.velocity.x(), -subject.velocity.y(), S(0));
+    if (away.norm() < S(1e-6)) away = Vec3<S>(-near.velocity.x(), -near.velocity.y(), S(0));
     if (away.norm() < S(1e-6)) away = Vec3<S>::UnitX();
     away.normalize();
     const Vec3<S> side(-away.y(), away.x(), S(0));
@@ -330,7 +397,7 @@ class EscapePlanner {
     MinSnapFamily<S> fam(start, start.position, start.yaw, EndCondition::rest);
     // The subject at the forecast's sample times, once (the forecast of every candidate).
     detail::ForecastGrid<S> grid;
-    const bool gridded = grid.set(subject, p_.horizon, p_.samples);
+    const bool gridded = grid.set(subjects, p_.horizon, p_.samples);
     std::array<std::array<S, detail::ForecastGrid<S>::kMaxSamples + 1>, kDurations> tau_of;
     for (auto& t : tau_of) t[0] = S(-1);  // not computed yet
     const int n_dir = kAzimuths * kElevations + 1;
@@ -353,7 +420,7 @@ class EscapePlanner {
       int ti = 0;  ///< index of T in kT
     };
     auto sample2 = [&](const Candidate& c, int k) {
-      if (!gridded) return detail::clearance_sample2(c.seg, S(0), subject, p_.horizon, p_.samples, k);
+      if (!gridded) return detail::clearance_sample2(c.seg, S(0), subjects, p_.horizon, p_.samples, k);
       return c.all ? c.d2[k] : detail::grid_sample2(c.seg, c.end, grid, k);
     };
     auto build = [&](Candidate& c, S len, S T, int ti, const Vec3<S>& u) {
@@ -361,7 +428,7 @@ class EscapePlanner {
       c.T = T;
       c.down = u.z() < S(0);
       c.target = start.position + len * u;
-      const Vec3<S> look = subject.at(T) - c.target;
+      const Vec3<S> look = filmed.at(T) - c.target;
       const S facing = look.head(2).norm() > S(1e-6) ? std::atan2(look.y(), look.x()) : start.yaw;
       fam.retarget(start, c.target, facing);
       c.seg = fam.at(T);
@@ -416,7 +483,7 @@ class EscapePlanner {
     auto quick_loss = [&](const Candidate& c) {  // a loss before the floor check is a loss there too
       if (c.down) {
         return !wins(c, gridded ? detail::grid_clearance(c.seg, c.end, grid, 4)
-                                : predicted_clearance(c.seg, S(0), subject, p_.horizon, p_.samples, 4));
+                                : predicted_clearance(c.seg, S(0), subjects, p_.horizon, p_.samples, 4));
       }
       S U2 = c.last2;
       int ignore = 0;
@@ -444,8 +511,8 @@ class EscapePlanner {
     // Certifies the clearance c claims over its own duration (which may outlast the horizon):
     // the sampled minimum over [0, T], never more than asked, with 5 % slack; then c is the best.
     auto accept = [&](const Candidate& c) {
-      const S claim = std::min(wanted, predicted_clearance(c.seg, S(0), subject, c.T, p_.samples).minimum) * S(0.95);
-      if (!check_clearance(c.seg, subject, claim, depth_).ok()) return;
+      const S claim = std::min(wanted, predicted_clearance(c.seg, S(0), subjects, c.T, p_.samples).minimum) * S(0.95);
+      if (!check_clearance(c.seg, subjects, claim, depth_).ok()) return;
       any = true;
       best_reaches = c.clear.minimum >= wanted;
       best_clear = c.clear;

@@ -44,6 +44,7 @@ struct CheckResult {
   Violation violation = Violation::none;
   bool undecided = false;  ///< true: no witness, the check could not prove the bound (treated as violated)
   S time = S(0);           ///< s, where the violation was found (witness or undecided spot)
+  int subject = 0;         ///< clearance against a SubjectSet: the index of the subject whose sphere is entered
   bool ok() const noexcept { return violation == Violation::none; }
 };
 

@@ -181,25 +181,35 @@ BoxClass classify_box(const Bivariate<S, N, M>& B, S tol, int depth, int budget)
 /// comment): the previous default, kept as the fallback of MinimalTimeSearch for the rare
 /// family its sweep does not settle, and as the reference of the equivalence test.
 /// Precomputed bivariate constraints of one family; fixed size, no allocation.
-/// One family of segments and what makes one feasible: the dynamic limits and, when a subject
-/// is given, its safety sphere. Both searches below derive from it, so the certificate that
-/// decides an answer is the same one.
+/// One family of segments and what makes one feasible: the dynamic limits and, when subjects
+/// are given, their safety spheres (one per subject, each around its own predicted motion;
+/// a constraint each). Both searches below derive from it, so the certificate that decides an
+/// answer is the same one.
 template <typename S>
 class SegmentFamilyCheck {
  public:
   /// subject == nullptr: dynamics only (no safety sphere).
   SegmentFamilyCheck(const MinSnapFamily<S>& fam, const DynamicLimits<S>& lim, const SubjectPrediction<S>* subject,
                      S radius) noexcept
-      : fam_(fam), lim_(lim), has_subject_(subject != nullptr), radius_(radius) {
-    if (has_subject_) subject_ = *subject;
+      : fam_(fam), lim_(lim), radius_(radius) {
+    if (subject != nullptr) subjects_.push(*subject);
+    has_subject_ = !subjects_.empty();
+  }
+  /// subjects == nullptr or empty: dynamics only.
+  SegmentFamilyCheck(const MinSnapFamily<S>& fam, const DynamicLimits<S>& lim, const SubjectSet<S>* subjects,
+                     S radius) noexcept
+      : fam_(fam), lim_(lim), radius_(radius) {
+    if (subjects != nullptr) subjects_ = *subjects;
+    has_subject_ = !subjects_.empty();
   }
 
-  /// Univariate certified check at T (dynamics and, if set, clearance).
+  /// Univariate certified check at T (dynamics and, if set, clearance from every subject;
+  /// CheckResult::subject names the one whose sphere is entered).
   CheckResult<S> check(S T, int depth) const noexcept {
     const MinSnapSegment<S> seg = fam_.at(T);
     const CheckResult<S> r = check_dynamics(seg, lim_, depth);
     if (!r.ok() || !has_subject_) return r;
-    return check_clearance(seg, subject_, radius_, depth);
+    return check_clearance(seg, subjects_, radius_, depth);
   }
 
   /// Univariate certified check of the segment at T (dynamics and, if set, clearance).
@@ -208,9 +218,9 @@ class SegmentFamilyCheck {
  protected:
   MinSnapFamily<S> fam_;
   DynamicLimits<S> lim_;
-  bool has_subject_;
-  SubjectPrediction<S> subject_{};
   S radius_;
+  SubjectSet<S> subjects_{};
+  bool has_subject_ = false;
 };
 
 template <typename S>
@@ -219,7 +229,7 @@ class BranchAndBoundSearch : public SegmentFamilyCheck<S> {
   using Base::fam_;
   using Base::lim_;
   using Base::has_subject_;
-  using Base::subject_;
+  using Base::subjects_;
   using Base::radius_;
 
  public:
@@ -229,6 +239,12 @@ class BranchAndBoundSearch : public SegmentFamilyCheck<S> {
   BranchAndBoundSearch(const MinSnapFamily<S>& fam, const DynamicLimits<S>& lim, const SubjectPrediction<S>* subject,
                     S radius) noexcept
       : Base(fam, lim, subject, radius) {
+    build();
+  }
+  /// subjects == nullptr or empty: dynamics only.
+  BranchAndBoundSearch(const MinSnapFamily<S>& fam, const DynamicLimits<S>& lim, const SubjectSet<S>* subjects,
+                    S radius) noexcept
+      : Base(fam, lim, subjects, radius) {
     build();
   }
 
@@ -257,14 +273,14 @@ class BranchAndBoundSearch : public SegmentFamilyCheck<S> {
       // tau, stays broken for every T in [a, b] (a row of the bivariate polynomial).
       if (!at_a.undecided && row_infeasible_at(at_a, iv.a, iv.a, iv.b)) continue;
       // Box test of that constraint (tensor Bernstein, tau strips) where the row could not.
-      if (box_infeasible(at_a.violation, iv.a, iv.b, o.tau_depth, o.tau_budget)) continue;
+      if (box_infeasible(at_a, iv.a, iv.b, o.tau_depth, o.tau_budget)) continue;
       if (iv.b - iv.a <= o.resolution || top + 2 > kStack) {  // leaf: try harder, then give up
         const CheckResult<S> at_b = check(iv.b, o.certify_depth);
         if (at_b.ok()) return found(res, iv.b);
         if (!at_b.undecided && row_infeasible_at(at_b, iv.b, iv.a, iv.b)) continue;
-        if (box_infeasible(at_a.violation, iv.a, iv.b, o.tau_depth, 8 * o.tau_budget + 8)) continue;
-        if (at_b.violation != at_a.violation &&
-            box_infeasible(at_b.violation, iv.a, iv.b, o.tau_depth, 8 * o.tau_budget + 8))
+        if (box_infeasible(at_a, iv.a, iv.b, o.tau_depth, 8 * o.tau_budget + 8)) continue;
+        if ((at_b.violation != at_a.violation || at_b.subject != at_a.subject) &&
+            box_infeasible(at_b, iv.a, iv.b, o.tau_depth, 8 * o.tau_budget + 8))
           continue;
         ++res.unresolved;
         continue;
@@ -302,16 +318,17 @@ class BranchAndBoundSearch : public SegmentFamilyCheck<S> {
       }
       detail::add_product<S, 6, 3, 6, 3>(v, v, S(-1), speed_);
       detail::add_product<S, 5, 3, 5, 3>(acc, acc, S(-1), accel_);
-      if (has_subject_) {
-        d[0][0] -= subject_.position[a];
-        d[1][1] -= subject_.velocity[a];
-        d[2][2] -= S(0.5) * subject_.acceleration[a];
-        detail::add_product<S, 7, 3, 7, 3>(d, d, S(1), clear_);
+      for (int s = 0; s < subjects_.size(); ++s) {  // |f - s_i|^2, one constraint per subject
+        detail::Bivariate<S, 7, 3> di = d;
+        di[0][0] -= subjects_[s].position[a];
+        di[1][1] -= subjects_[s].velocity[a];
+        di[2][2] -= S(0.5) * subjects_[s].acceleration[a];
+        detail::add_product<S, 7, 3, 7, 3>(di, di, S(1), clear_[static_cast<std::size_t>(s)]);
       }
     }
     speed_[0][2] += lim_.max_speed * lim_.max_speed;
     accel_[0][4] += lim_.max_acceleration * lim_.max_acceleration;
-    clear_[0][0] -= radius_ * radius_;
+    for (auto& c : clear_) c[0][0] -= radius_ * radius_;
     const auto& Ky = fam_.cubics_in_T(axis_yaw);
     for (int m = 0; m <= 3; ++m)
       for (int i = 0; i <= 6; ++i) yaw_[i][m] = S(i + 1) * Ky(i + 1, m);
@@ -340,7 +357,8 @@ class BranchAndBoundSearch : public SegmentFamilyCheck<S> {
           if (row_negative<6, 3>(g, tau, a, b, tol * lim_.max_yaw_rate * b)) return true;
         }
         return false;
-      case Violation::clearance: return has_subject_ && row_negative<14, 6>(clear_, tau, a, b, tol * radius_ * radius_);
+      case Violation::clearance:
+        return has_subject_ && row_negative<14, 6>(clear_of(w), tau, a, b, tol * radius_ * radius_);
       case Violation::none: return false;
     }
     return false;
@@ -366,9 +384,15 @@ class BranchAndBoundSearch : public SegmentFamilyCheck<S> {
     return true;
   }
 
-  /// Proves constraint `v` violated for every T in [a, b] (at some tau), or answers false.
-  bool box_infeasible(Violation v, S a, S b, int depth, int budget) const noexcept {
+  /// The clearance constraint of the subject that `w` names.
+  const detail::Bivariate<S, 14, 6>& clear_of(const CheckResult<S>& w) const noexcept {
+    return clear_[static_cast<std::size_t>(std::clamp(w.subject, 0, kMaxSubjects - 1))];
+  }
+
+  /// Proves the constraint broken in `w` violated for every T in [a, b] (at some tau), or answers false.
+  bool box_infeasible(const CheckResult<S>& w, S a, S b, int depth, int budget) const noexcept {
     using detail::BoxClass;
+    const Violation v = w.violation;
     const S h = b - a;
     const S tol = kRelativeTolerance<S>;
     switch (v) {
@@ -394,7 +418,7 @@ class BranchAndBoundSearch : public SegmentFamilyCheck<S> {
         }
         return false;
       case Violation::clearance:
-        return has_subject_ && detail::classify_box<S, 14, 6>(detail::to_box_bernstein<S, 14, 6>(clear_, a, h),
+        return has_subject_ && detail::classify_box<S, 14, 6>(detail::to_box_bernstein<S, 14, 6>(clear_of(w), a, h),
                                                               tol * radius_ * radius_, depth,
                                                               budget) == BoxClass::infeasible;
       case Violation::none: return false;
@@ -405,7 +429,7 @@ class BranchAndBoundSearch : public SegmentFamilyCheck<S> {
   detail::Bivariate<S, 12, 6> speed_{};
   detail::Bivariate<S, 10, 6> accel_{};
   detail::Bivariate<S, 6, 3> yaw_{};
-  detail::Bivariate<S, 14, 6> clear_{};
+  std::array<detail::Bivariate<S, 14, 6>, kMaxSubjects> clear_{};
 };
 
 }  // namespace detail
@@ -495,7 +519,7 @@ class MinimalTimeSearch : public detail::SegmentFamilyCheck<S> {
   using Base::fam_;
   using Base::lim_;
   using Base::has_subject_;
-  using Base::subject_;
+  using Base::subjects_;
   using Base::radius_;
 
  public:
@@ -508,10 +532,14 @@ class MinimalTimeSearch : public detail::SegmentFamilyCheck<S> {
   MinimalTimeSearch(const MinSnapFamily<S>& fam, const DynamicLimits<S>& lim, const SubjectPrediction<S>* subject,
                     S radius) noexcept
       : Base(fam, lim, subject, radius) {
-    use_speed_ = std::isfinite(lim_.max_speed);
-    use_accel_ = std::isfinite(lim_.max_acceleration);
-    use_yaw_ = std::isfinite(lim_.max_yaw_rate);
-    use_clear_ = has_subject_ && radius_ > S(0);
+    setup();
+  }
+  /// subjects == nullptr or empty: dynamics only. Each subject is its own constraint (its
+  /// sphere around its own predicted motion), so the answer is the minimal T clear of all.
+  MinimalTimeSearch(const MinSnapFamily<S>& fam, const DynamicLimits<S>& lim, const SubjectSet<S>* subjects,
+                    S radius) noexcept
+      : Base(fam, lim, subjects, radius) {
+    setup();
   }
 
   MinimalTimeResult<S> run(const MinimalTimeParams<S>& o, MinimalTimeStats* stats = nullptr) const noexcept {
@@ -584,7 +612,7 @@ class MinimalTimeSearch : public detail::SegmentFamilyCheck<S> {
       at_root = true;
     }
     ++st.fallbacks;  // rare: hand the rest of the range to the branch and bound
-    const detail::BranchAndBoundSearch<S> bb(fam_, lim_, has_subject_ ? &subject_ : nullptr, radius_);
+    const detail::BranchAndBoundSearch<S> bb(fam_, lim_, &subjects_, radius_);
     MinimalTimeParams<S> rest = o;
     rest.min_duration = std::min(T, Tmax);
     const MinimalTimeResult<S> r = bb.run(rest);
@@ -596,7 +624,17 @@ class MinimalTimeSearch : public detail::SegmentFamilyCheck<S> {
 
 
  private:
-  enum Kind : int { k_speed = 0, k_accel = 1, k_yaw = 2, k_clear = 3, k_kinds = 4 };
+  /// Constraint kinds: k_clear + i is the clearance from subject i.
+  enum Kind : int { k_speed = 0, k_accel = 1, k_yaw = 2, k_clear = 3, k_kinds = 3 + kMaxSubjects };
+
+  void setup() noexcept {
+    use_speed_ = std::isfinite(lim_.max_speed);
+    use_accel_ = std::isfinite(lim_.max_acceleration);
+    use_yaw_ = std::isfinite(lim_.max_yaw_rate);
+    use_clear_ = has_subject_ && radius_ > S(0);
+    n_kinds_ = k_clear + std::max(1, subjects_.size());  // one (disabled) clearance kind without subjects
+  }
+  const SubjectPrediction<S>& subject_of(int k) const noexcept { return subjects_[std::max(0, k - k_clear)]; }
   /// The witness of the last jump: its kind, yaw sign and tau (-1: none).
   struct Lead {
     int kind = 0;
@@ -664,7 +702,8 @@ class MinimalTimeSearch : public detail::SegmentFamilyCheck<S> {
       } else {
         q = z.p[ax][7];
         for (int j = 6; j >= 0; --j) q = q * tau + z.p[ax][j];
-        q -= subject_.position[ax] + t * (subject_.velocity[ax] + S(0.5) * t * subject_.acceleration[ax]);
+        const SubjectPrediction<S>& sj = subject_of(k);
+        q -= sj.position[ax] + t * (sj.velocity[ax] + S(0.5) * t * sj.acceleration[ax]);
       }
       sum += q * q;
     }
@@ -679,7 +718,9 @@ class MinimalTimeSearch : public detail::SegmentFamilyCheck<S> {
   /// samples, which vectorises).
   void sample(const AtT& z, std::array<std::array<S, kSamples>, k_kinds>& g,
               std::array<S, kSamples>& yaw_rate) const noexcept {
-    std::array<S, kSamples> tau, v2{}, a2{}, d2{};
+    std::array<S, kSamples> tau, v2{}, a2{};
+    std::array<std::array<S, kSamples>, kMaxSubjects> d2{};
+    const int ns = subjects_.size();
     for (int i = 0; i < kSamples; ++i) tau[i] = S(i + 1) / S(kSamples);
     for (int ax = 0; ax < 3; ++ax) {
       std::array<S, kSamples> p, v, ac;
@@ -692,13 +733,19 @@ class MinimalTimeSearch : public detail::SegmentFamilyCheck<S> {
         for (int i = 0; i < kSamples; ++i) v[i] = v[i] * tau[i] + z.v[ax][j];
       for (int j = 4; j >= 0; --j)
         for (int i = 0; i < kSamples; ++i) ac[i] = ac[i] * tau[i] + z.a[ax][j];
-      const S sp = subject_.position[ax], sv = subject_.velocity[ax], sa = S(0.5) * subject_.acceleration[ax];
       for (int i = 0; i < kSamples; ++i) {
-        const S t = tau[i] * z.T;
-        const S d = p[i] - (sp + t * (sv + t * sa));
         v2[i] += v[i] * v[i];
         a2[i] += ac[i] * ac[i];
-        d2[i] += d * d;
+      }
+      for (int s = 0; s < ns; ++s) {
+        const SubjectPrediction<S>& sj = subjects_[s];
+        const S sp = sj.position[ax], sv = sj.velocity[ax], sa = S(0.5) * sj.acceleration[ax];
+        auto& d2s = d2[static_cast<std::size_t>(s)];
+        for (int i = 0; i < kSamples; ++i) {
+          const S t = tau[i] * z.T;
+          const S d = p[i] - (sp + t * (sv + t * sa));
+          d2s[i] += d * d;
+        }
       }
     }
     yaw_rate.fill(z.v[axis_yaw][6]);
@@ -709,7 +756,8 @@ class MinimalTimeSearch : public detail::SegmentFamilyCheck<S> {
       g[k_speed][i] = S(1) - on_s * v2[i] * z.inv_s;
       g[k_accel][i] = S(1) - on_a * a2[i] * z.inv_a;
       g[k_yaw][i] = S(1) - on_y * std::abs(yaw_rate[i]) * z.inv_y;
-      g[k_clear][i] = use_clear_ ? d2[i] * z.inv_r - S(1) : S(1);
+      for (int s = 0; s < n_kinds_ - k_clear; ++s)
+        g[k_clear + s][i] = use_clear_ ? d2[static_cast<std::size_t>(s)][i] * z.inv_r - S(1) : S(1);
     }
   }
 
@@ -752,11 +800,12 @@ class MinimalTimeSearch : public detail::SegmentFamilyCheck<S> {
         break;
       }
       default: {
+        const SubjectPrediction<S>& sj = subject_of(k);
         for (int a = 0; a < 3; ++a) {
           std::array<S, 4> q = cubic(a, 0);
-          q[0] -= subject_.position[a];
-          q[1] -= subject_.velocity[a] * tau;
-          q[2] -= S(0.5) * subject_.acceleration[a] * tau * tau;
+          q[0] -= sj.position[a];
+          q[1] -= sj.velocity[a] * tau;
+          q[2] -= S(0.5) * sj.acceleration[a] * tau * tau;
           subtract_square(q, S(1));
         }
         p.c[0] -= (S(1) - rel) * radius_ * radius_;
@@ -823,7 +872,7 @@ class MinimalTimeSearch : public detail::SegmentFamilyCheck<S> {
     sample(z, g, yaw_rate);
     S best = T;
     const S h = S(1) / S(kSamples);
-    for (int k = 0; k < k_kinds; ++k) {
+    for (int k = 0; k < n_kinds_; ++k) {
       int i = 0;
       for (int j = 1; j < kSamples; ++j)
         if (g[k][j] < g[k][i]) i = j;
@@ -856,7 +905,7 @@ class MinimalTimeSearch : public detail::SegmentFamilyCheck<S> {
       case Violation::speed: k = k_speed; break;
       case Violation::acceleration: k = k_accel; break;
       case Violation::yaw_rate: k = k_yaw; break;
-      default: k = k_clear; break;
+      default: k = k_clear + std::clamp(c.subject, 0, std::max(0, subjects_.size() - 1)); break;
     }
     if (k == k_yaw) {
       for (int sign = -1; sign <= 1; sign += 2) {
@@ -869,6 +918,7 @@ class MinimalTimeSearch : public detail::SegmentFamilyCheck<S> {
   }
 
   bool use_speed_ = true, use_accel_ = true, use_yaw_ = true, use_clear_ = false;
+  int n_kinds_ = k_clear + 1;
 };
 
 }  // namespace act::planning

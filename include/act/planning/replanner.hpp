@@ -3,7 +3,8 @@
 // Every frame: from the current state (fixed up to jerk) to the next viewpoint, one
 // min-snap segment (closed_form.hpp) whose speed, acceleration and yaw rate are certified
 // within the limits (feasibility.hpp) and which certifiably stays r_s from the subject's
-// predicted motion (safety_sphere.hpp). Ruckig-like interface: parameters validated once
+// predicted motion (safety_sphere.hpp), and from every other known person's (ReplanInput::others,
+// subjects.hpp: each its own r_s sphere around its own predicted motion). Ruckig-like interface: parameters validated once
 // (throws act::InvalidParameter), then update(input, output) -> PlanStatus, noexcept,
 // no allocation.
 //
@@ -57,7 +58,7 @@ enum class PlanStatus : unsigned char {
   enters_safety_sphere,      ///< the feasible segment comes within r_s of the predicted subject
   no_feasible_time,          ///< minimal_time: no certified-feasible, safe T in the horizon
   start_exceeds_limits,      ///< the current velocity/acceleration/yaw rate is above a limit
-  start_inside_sphere,       ///< the drone is already within r_s of the subject
+  start_inside_sphere,       ///< the drone is already within r_s of the subject (or of one of the others)
   invalid_input,             ///< a NaN/inf in the input
 };
 
@@ -143,6 +144,12 @@ struct ReplanInput {
   Vec3<S> target_position = Vec3<S>::Zero();  ///< next viewpoint, m, W
   S target_yaw = S(0);                   ///< rad, ENU; reached along the shortest angle
   SubjectPrediction<S> subject;          ///< predicted subject centre over the segment
+  /// Other people to keep r_s from (each its own predicted motion, same time origin), e.g.
+  /// the filmed dancer's partner. Empty (the default): the paper's single subject, the same
+  /// computation as before they existed.
+  SubjectSet<S, kMaxSubjects - 1> others;
+  /// The filmed subject first, then the others: what the certificates check against.
+  SubjectSet<S> subjects() const noexcept { return gather_subjects(subject, others); }
 };
 
 template <typename S>
@@ -156,6 +163,7 @@ struct ReplanOutput {
   Violation violation = Violation::none; ///< the limit that made the primary policy fail
   bool undecided = false;                ///< that violation was "could not prove", not a witness
   S violation_time = S(0);               ///< s into the rejected segment
+  int violation_subject = 0;             ///< clearance: whose sphere (0 the filmed subject, 1 + i others[i])
   S initial_duration = S(0);             ///< T0 from the trapezoidal profile
   int unresolved = 0;                    ///< minimal_time: undecided leaves (a feasible T < the answer may hide there)
 };
@@ -206,7 +214,7 @@ class Replanner {
   bool start_checks(const ReplanInput<S>& in, ReplanOutput<S>& out) const noexcept {
     out = ReplanOutput<S>{};
     if (!in.start.all_finite() || !in.target_position.allFinite() || !std::isfinite(in.target_yaw) ||
-        !in.subject.all_finite()) {
+        !in.subject.all_finite() || !in.others.all_finite()) {
       finish(out, PlanStatus::invalid_input);
       return false;
     }
@@ -216,9 +224,13 @@ class Replanner {
       finish(out, PlanStatus::start_exceeds_limits);
       return false;
     }
-    if ((in.start.position - in.subject.position).squaredNorm() <
-        p_.safety_radius * p_.safety_radius * (S(1) - kRelativeTolerance<S>)) {
+    const S inside2 = p_.safety_radius * p_.safety_radius * (S(1) - kRelativeTolerance<S>);
+    int inside = (in.start.position - in.subject.position).squaredNorm() < inside2 ? 0 : -1;
+    for (int i = 0; i < in.others.size() && inside < 0; ++i)
+      if ((in.start.position - in.others[i].position).squaredNorm() < inside2) inside = 1 + i;
+    if (inside >= 0) {
       out.violation = Violation::clearance;
+      out.violation_subject = inside;
       finish(out, PlanStatus::start_inside_sphere);
       return false;
     }
@@ -260,7 +272,8 @@ class Replanner {
   /// faster than at the limit, so T_lo = max(min_duration, |dp| / vmax, |dyaw| / max_yaw_rate)
   /// loses nothing; T_hi = max(max_duration, horizon_factor T0).
   MinimalTimeResult<S> search(const MinSnapFamily<S>& fam, const ReplanInput<S>& in, S T0, bool to_target) const noexcept {
-    const MinimalTimeSearch<S> s(fam, p_.limits, &in.subject, p_.safety_radius);
+    const SubjectSet<S> all = in.subjects();
+    const MinimalTimeSearch<S> s(fam, p_.limits, &all, p_.safety_radius);
     return s.run(search_params(in, T0, to_target));
   }
 
@@ -298,7 +311,7 @@ class Replanner {
       // Name the reason: what the segment at T0 breaks (dynamics first, then clearance).
       const MinSnapSegment<S> seg0 = fam.at(out.initial_duration);
       CheckResult<S> c = check_dynamics(seg0, p_.limits, p_.certify_depth);
-      if (c.ok()) c = check_clearance(seg0, in.subject, p_.safety_radius, p_.certify_depth);
+      if (c.ok()) c = check_clearance(seg0, in.subjects(), p_.safety_radius, p_.certify_depth);
       if (c.ok()) c.violation = Violation::clearance;  // feasible at T0 only within tolerance: unresolved search
       record(out, c);
       return PlanStatus::no_feasible_time;
@@ -313,7 +326,7 @@ class Replanner {
       const CheckResult<S> c = check_dynamics(seg, p_.limits, p_.certify_depth);
       if (c.ok()) {
         ++out.checks;
-        const CheckResult<S> s = check_clearance(seg, in.subject, p_.safety_radius, p_.certify_depth);
+        const CheckResult<S> s = check_clearance(seg, in.subjects(), p_.safety_radius, p_.certify_depth);
         if (!s.ok()) {
           record(out, s);
           return PlanStatus::enters_safety_sphere;
@@ -336,6 +349,7 @@ class Replanner {
     out.violation = c.violation;
     out.undecided = c.undecided;
     out.violation_time = c.time;
+    out.violation_subject = c.subject;
   }
 
   ReplanParams<S> p_;

@@ -9,11 +9,17 @@
 // stays further away, and takes it if it gains at least `hysteresis` (in the minimum
 // distance, or at an equal minimum in the distance at the end of the horizon). See escape.hpp for why
 // the paper's per-segment certificate is not enough.
+// Several people (issue 14): up to kMaxSubjects subjects, each in its own slot (the caller's
+// identity of that person, e.g. the tracker's; slot 0 is the filmed subject of the
+// single-subject calls), each remembered for subject_memory after it was last seen; the
+// plan's clearance is the minimum over every subject still remembered, and the escape clears
+// them all (EscapePlanner's SubjectSet overload).
 // noexcept, no allocation, bounded work (one EscapePlanner::plan per unsafe frame).
 #pragma once
 
 #include <act/planning/escape.hpp>
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <string_view>
@@ -24,7 +30,7 @@ enum class GuardVerdict : unsigned char {
   safe,             ///< the plan keeps >= r_s + margin over the horizon (or no subject to guard)
   escape,           ///< it does not; `escape` is a segment that gains clearance: fly it instead
   no_better_escape, ///< it does not, and no escape gains (EscapeStatus says why): keep the plan
-  no_subject,       ///< no subject seen within subject_memory: nothing to guard against
+  no_subject,       ///< no subject (in any slot) seen within subject_memory: nothing to guard against
 };
 
 constexpr std::string_view to_string(GuardVerdict v) noexcept {
@@ -43,6 +49,7 @@ struct GuardResult {
   ClearanceForecast<S> clearance;                    ///< of the plan (m), before any escape
   EscapeStatus escape_status = EscapeStatus::invalid_input;  ///< when an escape was searched
   EscapeOutput<S> escape;                            ///< valid when verdict == escape
+  int subjects = 0;                                  ///< subjects guarded (seen within subject_memory)
 };
 
 template <typename S>
@@ -60,26 +67,53 @@ class SafetyGuard {
   const EscapeParams<S>& params() const noexcept { return planner_.params(); }
 
   void reset() noexcept {
-    have_subject_ = false;
+    for (Slot& s : slots_) s.have = false;
     have_committed_ = false;
   }
 
-  /// The subject's centre and velocity measured at t (W, m, m/s).
-  void observe(S t, const Vec3<S>& centre, const Vec3<S>& velocity) noexcept {
-    if (!std::isfinite(t) || !centre.allFinite() || !velocity.allFinite()) return;
-    seen_t_ = t;
-    seen_.position = centre;
-    seen_.velocity = velocity;
-    seen_.acceleration.setZero();
-    have_subject_ = true;
+  /// The subject's centre and velocity measured at t (W, m, m/s): slot 0, the filmed subject.
+  void observe(S t, const Vec3<S>& centre, const Vec3<S>& velocity) noexcept { observe(0, t, centre, velocity); }
+
+  /// Subject `slot` (0 <= slot < kMaxSubjects: the caller's identity of that person) measured
+  /// at t. False (nothing changes) for a slot out of range or a non-finite input.
+  bool observe(int slot, S t, const Vec3<S>& centre, const Vec3<S>& velocity) noexcept {
+    if (slot < 0 || slot >= kMaxSubjects) return false;
+    if (!std::isfinite(t) || !centre.allFinite() || !velocity.allFinite()) return false;
+    Slot& s = slots_[static_cast<std::size_t>(slot)];
+    s.t = t;
+    s.seen.position = centre;
+    s.seen.velocity = velocity;
+    s.seen.acceleration.setZero();
+    s.have = true;
+    return true;
   }
 
-  /// The subject predicted from t on (time 0 = t); false if it was not seen within subject_memory.
-  bool predict(S t, SubjectPrediction<S>& out) const noexcept {
-    if (!have_subject_ || !(t >= seen_t_) || t - seen_t_ > params().subject_memory) return false;
-    out = seen_;
-    out.position = seen_.at(t - seen_t_);
+  /// Stops guarding subject `slot` at once (e.g. its identity was retired), instead of
+  /// after subject_memory.
+  void forget(int slot) noexcept {
+    if (slot >= 0 && slot < kMaxSubjects) slots_[static_cast<std::size_t>(slot)].have = false;
+  }
+
+  /// The subject of slot 0 predicted from t on (time 0 = t); false if it was not seen within subject_memory.
+  bool predict(S t, SubjectPrediction<S>& out) const noexcept { return predict(0, t, out); }
+
+  /// The subject of `slot` predicted from t on; false if out of range or not seen within subject_memory.
+  bool predict(int slot, S t, SubjectPrediction<S>& out) const noexcept {
+    if (slot < 0 || slot >= kMaxSubjects) return false;
+    const Slot& s = slots_[static_cast<std::size_t>(slot)];
+    if (!s.have || !(t >= s.t) || t - s.t > params().subject_memory) return false;
+    out = s.seen;
+    out.position = s.seen.at(t - s.t);
     return true;
+  }
+
+  /// Every subject seen within subject_memory, predicted from t on, in slot order; false if none.
+  bool predict(S t, SubjectSet<S>& out) const noexcept {
+    out.clear();
+    SubjectPrediction<S> p;
+    for (int i = 0; i < kMaxSubjects; ++i)
+      if (predict(i, t, p)) out.push(p);
+    return !out.empty();
   }
 
   /// Checks the plan about to be flown from t: `next` (a new segment starting at t), or the
@@ -89,8 +123,10 @@ class SafetyGuard {
     r.verdict = GuardVerdict::no_subject;
     r.clearance = ClearanceForecast<S>{};
     r.escape_status = EscapeStatus::invalid_input;
-    SubjectPrediction<S> subject;
+    SubjectSet<S> subject;  // every subject still remembered
+    r.subjects = 0;
     if (!predict(t, subject) || !drone.all_finite()) return r.verdict;
+    r.subjects = subject.size();
     const EscapeParams<S>& p = params();
     if (next)
       r.clearance = predicted_clearance(*next, S(0), subject, p.horizon, p.samples);
@@ -116,9 +152,12 @@ class SafetyGuard {
  private:
   EscapePlanner<S> planner_;
   S radius_;
-  SubjectPrediction<S> seen_;
-  S seen_t_ = S(0);
-  bool have_subject_ = false;
+  struct Slot {
+    SubjectPrediction<S> seen;  ///< at its time t
+    S t = S(0);
+    bool have = false;
+  };
+  std::array<Slot, kMaxSubjects> slots_{};
   MinSnapSegment<S> committed_;
   S committed_t_ = S(0);
   bool have_committed_ = false;

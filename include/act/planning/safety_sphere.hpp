@@ -7,21 +7,15 @@
 // condition |x(t) - s(t)|^2 - r_s^2 >= 0 is then a degree-14 polynomial in tau = t / T,
 // formed exactly in the Bernstein basis and certified like the dynamic limits
 // (feasibility.hpp): proof, witness, or undecided -> rejected. Slack: 1e-10 r_s^2.
+// Several people (subjects.hpp): the segment must stay r_s from each one's predicted motion;
+// the set's check is the single check per subject, in order, so with one subject it is the
+// same computation.
 #pragma once
 
 #include <act/planning/feasibility.hpp>
+#include <act/planning/subjects.hpp>
 
 namespace act::planning {
-
-/// Predicted centre of the subject (e.g. the skeleton centroid) over the coming segment.
-template <typename S>
-struct SubjectPrediction {
-  Vec3<S> position = Vec3<S>::Zero();      ///< m, W, at the segment start
-  Vec3<S> velocity = Vec3<S>::Zero();      ///< m/s
-  Vec3<S> acceleration = Vec3<S>::Zero();  ///< m/s^2
-  Vec3<S> at(S t) const noexcept { return position + velocity * t + acceleration * (S(0.5) * t * t); }
-  bool all_finite() const noexcept { return position.allFinite() && velocity.allFinite() && acceleration.allFinite(); }
-};
 
 /// Certified check that the segment stays at least `radius` from the predicted subject.
 template <typename S>
@@ -52,6 +46,22 @@ CheckResult<S> check_clearance(const MinSnapSegment<S>& seg, const SubjectPredic
     r.time = tau * T;
   }
   return r;
+}
+
+/// The same against every subject of `subjects` (each with its own predicted motion): the
+/// first subject (in the set's order) whose sphere the segment may enter is reported, with
+/// its index in CheckResult::subject. An empty set passes.
+template <typename S, int N>
+CheckResult<S> check_clearance(const MinSnapSegment<S>& seg, const SubjectSet<S, N>& subjects, S radius,
+                               int depth = 20) noexcept {
+  for (int i = 0; i < subjects.size(); ++i) {
+    CheckResult<S> r = check_clearance(seg, subjects[i], radius, depth);
+    if (!r.ok()) {
+      r.subject = i;
+      return r;
+    }
+  }
+  return CheckResult<S>{};
 }
 
 }  // namespace act::planning
