@@ -13,5 +13,6 @@
 #include <act/planning/replanner.hpp>
 #include <act/planning/safety_guard.hpp>
 #include <act/planning/safety_sphere.hpp>
+#include <act/planning/subjects.hpp>
 #include <act/planning/timed_plan.hpp>
 #include <act/planning/trapezoidal_time.hpp>
