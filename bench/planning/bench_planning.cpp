@@ -21,6 +21,7 @@
 #include <act/planning.hpp>
 #include <act/sim/systems.hpp>
 
+#include "escape_reference.hpp"
 #include "planning_cases.hpp"
 
 #include <algorithm>
@@ -170,8 +171,20 @@ void BM_EscapePlan(benchmark::State& state) {
   });
   state.counters["found"] = n ? double(found) / double(n) : 0.0;
 }
+// The same with the search as it was before the issue 15 speed work (escape_reference.hpp).
+void BM_EscapePlanReference(benchmark::State& state) {
+  const ReferenceEscapePlanner<double> planner;
+  EscapeOutput<double> out;
+  long found = 0, n = 0;
+  timed(state, "escape search, before (unsafe frame)", [&](const ReplanInput<double>& in) {
+    found += planner.plan(in.start, SubjectSet<double, 1>(in.subject), 2.5, out) == EscapeStatus::found;
+    ++n;
+  });
+  state.counters["found"] = n ? double(found) / double(n) : 0.0;
+}
 BENCHMARK(BM_GuardForecast);
 BENCHMARK(BM_EscapePlan);
+BENCHMARK(BM_EscapePlanReference);
 BENCHMARK(BM_ReplanPaper);
 BENCHMARK(BM_ReplanPaperFallbacks);
 BENCHMARK(BM_ReplanMinimalTime);
@@ -281,6 +294,119 @@ void BM_EscapeRunnerFrames(benchmark::State& state) {
   state.counters["frames"] = double(frames.size());
 }
 BENCHMARK(BM_EscapeRunnerFrames);
+void BM_EscapeRunnerFramesReference(benchmark::State& state) {
+  const auto& frames = runner_frames();
+  if (frames.empty()) {
+    state.SkipWithError("no recorded runner frames (ACT_MOCAP_DIR)");
+    return;
+  }
+  const ReferenceEscapePlanner<double> planner(escape_parameters_of_the_loop());
+  EscapeOutput<double> out;
+  timed_over(state, "escape search, before (recorded runner frames)", frames, [&](const EscapeCase& c) {
+    planner.plan(c.start, SubjectSet<double, 1>(c.subject), c.wanted, out);
+  });
+}
+BENCHMARK(BM_EscapeRunnerFramesReference);
+
+// Old vs new escape answers on every recorded search and every random case: the same segment
+// bit for bit, or (reported one by one) better / worse by status, then clearance.
+void compare_escapes() {
+  const EscapePlanner<double> now_loop(escape_parameters_of_the_loop());
+  const ReferenceEscapePlanner<double> old_loop(escape_parameters_of_the_loop());
+  const EscapePlanner<double> now_default;
+  const ReferenceEscapePlanner<double> old_default;
+  auto rank = [](EscapeStatus st) { return st == EscapeStatus::found ? 2 : st == EscapeStatus::best_effort ? 1 : 0; };
+  auto same = [](const EscapeOutput<double>& a, const EscapeOutput<double>& b) {
+    if (a.status != b.status || a.segment.duration() != b.segment.duration()) return false;
+    for (int ax = 0; ax < 4; ++ax)
+      if (std::memcmp(a.segment.axis(ax).c.data(), b.segment.axis(ax).c.data(), sizeof(double) * 8) != 0) return false;
+    return a.clearance.minimum == b.clearance.minimum && a.clearance.final == b.clearance.final &&
+           a.certified_clearance == b.certified_clearance;
+  };
+  int identical = 0, better = 0, worse = 0, n = 0;
+  Vec3<double> c_start = Vec3<double>::Zero();
+  auto compare = [&](const char* what, std::size_t i, const EscapeOutput<double>& o, const EscapeOutput<double>& w) {
+    ++n;
+    if (same(o, w)) {
+      ++identical;
+      return;
+    }
+    // As good: a better status; or both found (reach the clearance wanted) with a move no
+    // longer (the least disruptive is preferred); or both best effort with a forecast no worse
+    // by the ranking (ClearanceForecast::better_than, the old one not better).
+    const double lo = (o.target - c_start).norm(), lw = (w.target - c_start).norm();
+    const bool up = rank(w.status) > rank(o.status) ||
+                    (rank(w.status) == rank(o.status) &&
+                     (o.status == EscapeStatus::found ? lw <= lo + 1e-9 : !o.clearance.better_than(w.clearance)));
+    (up ? better : worse)++;
+    std::printf("  %s %zu: before %s min %.4f final %.4f certified %.4f; now %s min %.4f final %.4f certified %.4f (%s)\n",
+                what, i, to_string(o.status).data(), o.clearance.minimum, o.clearance.final, o.certified_clearance,
+                to_string(w.status).data(), w.clearance.minimum, w.clearance.final, w.certified_clearance,
+                up ? "as good" : "WORSE");
+  };
+  EscapeOutput<double> o, w;
+  const auto& frames = runner_frames();
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    const auto& c = frames[i];
+    old_loop.plan(c.start, SubjectSet<double, 1>(c.subject), c.wanted, o);
+    now_loop.plan(c.start, c.subject, c.wanted, w);
+    c_start = c.start.position;
+    compare("recorded frame", i, o, w);
+  }
+  const int recorded = n;
+  for (std::size_t i = 0; i < cases().size(); ++i) {
+    const auto& in = cases()[i];
+    old_default.plan(in.start, SubjectSet<double, 1>(in.subject), 2.5, o);
+    now_default.plan(in.start, in.subject, 2.5, w);
+    c_start = in.start.position;
+    compare("random case", i, o, w);
+  }
+  std::printf("\nescape, before vs now: %d recorded searches + %d random cases: %d identical, %d different but as good, "
+              "%d worse\n",
+              recorded, n - recorded, identical, better, worse);
+  long fb = 0;
+  for (const auto& c : frames) {
+    now_loop.plan(c.start, c.subject, c.wanted, w);
+    fb += w.fallbacks;
+  }
+  std::printf("deferred search: the sequential search decided %ld of %zu recorded searches\n", fb, frames.size());
+  // Per-frame cost, best of 9 interleaved runs of each (thread CPU time): robust to the load
+  // of a shared machine; the same frames, the same run.
+  auto cpu_ns = [] {
+    timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return 1e9 * double(ts.tv_sec) + double(ts.tv_nsec);
+  };
+  auto per_frame = [&](const char* what, auto&& run_old, auto&& run_new, std::size_t n_items) {
+    std::vector<double> to(n_items, 1e30), tn(n_items, 1e30);
+    for (int r = 0; r < 9; ++r)
+      for (std::size_t i = 0; i < n_items; ++i) {
+        double t0 = cpu_ns();
+        run_old(i);
+        double t1 = cpu_ns();
+        to[i] = std::min(to[i], t1 - t0);
+        t0 = cpu_ns();
+        run_new(i);
+        t1 = cpu_ns();
+        tn[i] = std::min(tn[i], t1 - t0);
+      }
+    auto q = [](std::vector<double> v, double f) {
+      std::sort(v.begin(), v.end());
+      return v[std::min(v.size() - 1, static_cast<std::size_t>(double(v.size()) * f))] * 1e-3;
+    };
+    std::printf("%s, best of 9 per item [us]: before median %.1f p99 %.1f max %.1f; now median %.1f p99 %.1f max %.1f; "
+                "ratio now/before median %.2f p99 %.2f max %.2f\n",
+                what, q(to, 0.5), q(to, 0.99), q(to, 1.0), q(tn, 0.5), q(tn, 0.99), q(tn, 1.0), q(tn, 0.5) / q(to, 0.5),
+                q(tn, 0.99) / q(to, 0.99), q(tn, 1.0) / q(to, 1.0));
+  };
+  if (!frames.empty())
+    per_frame(
+        "recorded runner frames", [&](std::size_t i) { old_loop.plan(frames[i].start, SubjectSet<double, 1>(frames[i].subject), frames[i].wanted, o); },
+        [&](std::size_t i) { now_loop.plan(frames[i].start, frames[i].subject, frames[i].wanted, w); }, frames.size());
+  per_frame(
+      "random unsafe frames", [&](std::size_t i) { old_default.plan(cases()[i].start, SubjectSet<double, 1>(cases()[i].subject), 2.5, o); },
+      [&](std::size_t i) { now_default.plan(cases()[i].start, cases()[i].subject, 2.5, w); }, std::min<std::size_t>(cases().size(), 1024));
+}
 
 }  // namespace
 
@@ -289,6 +415,7 @@ int main(int argc, char** argv) {
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
+  if (std::getenv("ACT_BENCH_NO_COMPARE") == nullptr) compare_escapes();
   const auto& s = summary();
   const auto kkt = s.find("KKT segment (paper form)");
   const auto paper = s.find("re-plan: paper policy");

@@ -6,6 +6,7 @@
 #include <act/planning/escape.hpp>
 #include <act/planning/drone_state.hpp>
 #include <act/planning/feasibility.hpp>
+#include <act/planning/forecast.hpp>
 #include <act/planning/min_snap_kkt.hpp>
 #include <act/planning/min_snap_segment.hpp>
 #include <act/planning/minimal_time.hpp>

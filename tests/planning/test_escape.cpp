@@ -165,11 +165,18 @@ int main() {
   }
 
   // 3. Random starts (moving, within the limits) and subjects (anywhere within 6 m, up to 5 m/s):
-  //    every escape returned keeps every property; and it allocates nothing.
+  //    every escape returned keeps every property; and it allocates nothing. The deferred
+  //    search (the default) against the sequential one: the same segment, or one at least as
+  //    good (a better status; both found and a move no longer; both best effort and a forecast
+  //    the sequential one does not beat).
   {
     std::mt19937 rng(20261214);
     std::uniform_real_distribution<double> u(-1, 1);
-    int found = 0, best = 0, none = 0, bad = 0;
+    int found = 0, best = 0, none = 0, bad = 0, same = 0, as_good = 0, worse = 0;
+    pl::EscapeParams<double> ps = p;
+    ps.search = pl::EscapeSearch::sequential;
+    const pl::EscapePlanner<double> sequential(ps, lim, kFloor);
+    auto rank = [](pl::EscapeStatus st) { return st == pl::EscapeStatus::found ? 2 : st == pl::EscapeStatus::best_effort; };
     const long a0 = act::test::allocations();
     const int n = 3000;
     for (int i = 0; i < n; ++i) {
@@ -186,8 +193,25 @@ int main() {
       s.position = d.position + Vec3(6 * u(rng), 6 * u(rng), 0);
       s.position.z() = 1.0;
       s.velocity = Vec3(u(rng), u(rng), 0).normalized() * (5 * std::abs(u(rng)));
-      pl::EscapeOutput<double> e;
+      pl::EscapeOutput<double> e, q;
       const auto st = planner.plan(d, s, wanted, e);
+      const auto sq = sequential.plan(d, s, wanted, q);
+      bool identical = st == sq && e.clearance.minimum == q.clearance.minimum && e.clearance.final == q.clearance.final &&
+                       e.certified_clearance == q.certified_clearance && e.segment.duration() == q.segment.duration();
+      for (int ax = 0; ax < 4 && identical; ++ax)
+        identical = std::memcmp(e.segment.axis(ax).c.data(), q.segment.axis(ax).c.data(), sizeof(double) * 8) == 0;
+      if (identical) {
+        ++same;
+      } else if (rank(st) > rank(sq) ||
+                 (rank(st) == rank(sq) && (st == pl::EscapeStatus::found
+                                               ? (e.target - d.position).norm() <= (q.target - d.position).norm() + 1e-9
+                                               : !q.clearance.better_than(e.clearance)))) {
+        ++as_good;
+      } else if (++worse <= 3) {
+        std::printf("  case %d: deferred %s %.4f / %.4f, sequential %s %.4f / %.4f\n", i, pl::to_string(st).data(),
+                    e.clearance.minimum, e.clearance.final, pl::to_string(sq).data(), q.clearance.minimum,
+                    q.clearance.final);
+      }
       if (st == pl::EscapeStatus::none_feasible) {
         ++none;
         continue;
@@ -197,7 +221,10 @@ int main() {
     }
     const long allocs = act::test::allocations() - a0;
     std::printf("random: %d found, %d best effort, %d none feasible, %d bad, %ld allocations\n", found, best, none, bad, allocs);
+    std::printf("deferred vs sequential search: %d identical, %d different but as good, %d worse\n", same, as_good, worse);
     ACT_CHECK(bad == 0);
+    ACT_CHECK(worse == 0);
+    ACT_CHECK(same >= n * 95 / 100);
     ACT_CHECK(allocs == 0);
     ACT_CHECK(found > n / 2);     // most situations have a way out
     ACT_CHECK(none < n / 20);     // and almost all have some certified segment

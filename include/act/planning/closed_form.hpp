@@ -113,6 +113,25 @@ class MinSnapFamily {
     end_yaw_ = end_yaw;
   }
 
+  /// retarget() of x, y, z only (the same coefficients, bit for bit); the yaw axis keeps its
+  /// last target. For a caller that uses the positions alone until it sets the yaw.
+  void retarget_position(const DroneState<S>& start, const Vec3<S>& target_position) noexcept {
+    if (end_ == EndCondition::brake) {
+      reset(start, target_position, start.yaw, end_);
+      return;
+    }
+    const Eigen::Matrix<S, 4, 1> m0 = first_inverse_column(end_);
+    for (int a = 0; a < 3; ++a) {
+      const S p0 = start.position[a];
+      const S d = target_position[a] - p0;
+      if (K_[a](0, 0) != p0 || !std::isfinite(d)) {
+        reset(start, target_position, start.yaw, end_);
+        return;
+      }
+      for (int i = 0; i < 4; ++i) K_[a](4 + i, 0) = d == S(0) ? S(0) : m0[i] * d;
+    }
+  }
+
   const CubicsInT& cubics_in_T(int axis) const noexcept { return K_[axis]; }
   EndCondition end_condition() const noexcept { return end_; }
   /// The unwrapped end yaw (start.yaw + shortest-angle difference).

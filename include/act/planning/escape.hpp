@@ -24,7 +24,10 @@
 //                          clearance over its own duration is certified against what it
 //                          predicts (never more than r_s), so the number it reports is proven.
 // The candidates are a fixed table: no allocation, noexcept, a bounded number of checks
-// (at most directions x durations x 2 certified dynamics checks).
+// (at most directions x durations x 2 certified dynamics checks). The forecast and its ranking
+// are in forecast.hpp. EscapeSearch::deferred (the default) ranks first and certifies the
+// winner last (see EscapePlanner::plan and docs/planning.md); EscapeSearch::sequential
+// certifies every winner in turn (the search before issue 15, the reference).
 // Several people (subjects.hpp, issue 14): every function also takes a SubjectSet; a plan's
 // distance is then the minimum over the subjects (each with its own predicted motion), the
 // escape maximises that minimum, leaves "away" from the nearest subject and keeps facing the
@@ -35,6 +38,7 @@
 #include <act/core/error.hpp>
 #include <act/planning/closed_form.hpp>
 #include <act/planning/feasibility.hpp>
+#include <act/planning/forecast.hpp>
 #include <act/planning/safety_sphere.hpp>
 
 #include <algorithm>
@@ -45,229 +49,19 @@
 
 namespace act::planning {
 
-/// What a plan's distance to the predicted subject does over the horizon.
-template <typename S>
-struct ClearanceForecast {
-  S minimum = std::numeric_limits<S>::infinity();  ///< m, smallest distance over [0, horizon]
-  S final = std::numeric_limits<S>::infinity();    ///< m, distance at the horizon
-  /// Ranking of two plans: the larger minimum; at an equal minimum (e.g. both set by the
-  /// distance now, inside the sphere) the one further away at the end of the horizon.
-  static constexpr S tie = S(1e-3);  ///< m: minima closer than this are equal
-  bool better_than(const ClearanceForecast& o, S by = S(0)) const noexcept {
-    if (minimum > o.minimum + std::max(by, tie)) return true;
-    return minimum >= o.minimum - tie && final > o.final + by;
-  }
+/// How EscapePlanner checks its candidates (same candidates, same ranking).
+enum class EscapeSearch : unsigned char {
+  /// Each forecast winner is certified (dynamics, clearance) before it becomes the best: the
+  /// search as it was (the reference of the comparison).
+  sequential,
+  /// Forecast winners become the best at once; only the last few are certified, newest first,
+  /// and the sequential search decides when none of them passes. The same answer whenever
+  /// every forecast winner would have passed; otherwise one at least as good by the ranking.
+  deferred,
 };
 
-namespace detail {
-/// The squared distance of predicted_clearance's sample k (of `samples` over the horizon):
-/// one normalised time, the three axes' Horner sums. The one expression every sample of the
-/// forecast uses, so a subset of samples bounds the full minimum exactly.
-template <typename S, int N>
-S clearance_sample2(const MinSnapSegment<S>& seg, S t0, const SubjectSet<S, N>& subjects, S horizon, int samples,
-                    int k) noexcept {
-  const S T = seg.duration();
-  const auto& cx = seg.axis(axis_x).c;
-  const auto& cy = seg.axis(axis_y).c;
-  const auto& cz = seg.axis(axis_z).c;
-  const S t = horizon * S(k) / S(samples);
-  const S tau = T > S(0) ? std::min((t0 + t) / T, S(1)) : S(0);
-  S x = cx[7], y = cy[7], z = cz[7];
-  for (int j = 6; j >= 0; --j) {
-    x = x * tau + cx[j];
-    y = y * tau + cy[j];
-    z = z * tau + cz[j];
-  }
-  S best = std::numeric_limits<S>::infinity();
-  for (int i = 0; i < subjects.size(); ++i) {
-    const Vec3<S> s = subjects[i].at(t);
-    const S d2 = (x - s.x()) * (x - s.x()) + (y - s.y()) * (y - s.y()) + (z - s.z()) * (z - s.z());
-    best = i == 0 ? d2 : std::min(best, d2);
-  }
-  return best;
-}
-
-/// The sample times of a forecast over [0, horizon] and each subject's predicted centre at
-/// each (the same expressions as clearance_sample2), computed once for many candidates.
-template <typename S>
-struct ForecastGrid {
-  static constexpr int kMaxSamples = 64;
-  int samples = 0;
-  int subjects = 0;
-  std::array<S, kMaxSamples + 1> t{};
-  std::array<std::array<Vec3<S>, kMaxSamples + 1>, kMaxSubjects> subject{};  ///< [subject][sample]
-  template <int N>
-  bool set(const SubjectSet<S, N>& s, S horizon, int n) noexcept {
-    static_assert(N <= kMaxSubjects, "at most kMaxSubjects subjects");
-    if (n < 1 || n > kMaxSamples) return false;
-    samples = n;
-    subjects = s.size();
-    for (int k = 0; k <= n; ++k) t[k] = horizon * S(k) / S(n);
-    for (int i = 0; i < subjects; ++i)
-      for (int k = 0; k <= n; ++k) subject[static_cast<std::size_t>(i)][k] = s[i].at(t[k]);
-    return true;
-  }
-  /// The smallest squared distance from (x, y, z) to the subjects at sample k.
-  S min2(S x, S y, S z, int k) const noexcept {
-    S best = std::numeric_limits<S>::infinity();
-    for (int i = 0; i < subjects; ++i) {
-      const Vec3<S>& s = subject[static_cast<std::size_t>(i)][k];
-      const S d2 = (x - s.x()) * (x - s.x()) + (y - s.y()) * (y - s.y()) + (z - s.z()) * (z - s.z());
-      best = i == 0 ? d2 : std::min(best, d2);
-    }
-    return best;
-  }
-};
-
-/// clearance_sample2 with t0 = 0 on a grid, for a segment whose end point (its position at
-/// tau = 1, by the same Horner sums) is `end`: samples after the segment's end reuse it.
-template <typename S>
-S grid_sample2(const MinSnapSegment<S>& seg, const Vec3<S>& end, const ForecastGrid<S>& g, int k) noexcept {
-  const S T = seg.duration();
-  const S tau = T > S(0) ? std::min((S(0) + g.t[k]) / T, S(1)) : S(0);
-  S x, y, z;
-  if (tau == S(1)) {
-    x = end.x();
-    y = end.y();
-    z = end.z();
-  } else {
-    const auto& cx = seg.axis(axis_x).c;
-    const auto& cy = seg.axis(axis_y).c;
-    const auto& cz = seg.axis(axis_z).c;
-    x = cx[7], y = cy[7], z = cz[7];
-    for (int j = 6; j >= 0; --j) {
-      x = x * tau + cx[j];
-      y = y * tau + cy[j];
-      z = z * tau + cz[j];
-    }
-  }
-  return g.min2(x, y, z, k);
-}
-
-/// The segment's position at tau = 1 by the Horner sums of clearance_sample2.
-template <typename S>
-Vec3<S> end_point(const MinSnapSegment<S>& seg) noexcept {
-  const auto& cx = seg.axis(axis_x).c;
-  const auto& cy = seg.axis(axis_y).c;
-  const auto& cz = seg.axis(axis_z).c;
-  const S tau = S(1);
-  S x = cx[7], y = cy[7], z = cz[7];
-  for (int j = 6; j >= 0; --j) {
-    x = x * tau + cx[j];
-    y = y * tau + cy[j];
-    z = z * tau + cz[j];
-  }
-  return {x, y, z};
-}
-
-/// predicted_clearance(seg, 0, subject, horizon, samples, stride, argmin) on a grid: the same
-/// numbers, bit for bit.
-template <typename S>
-ClearanceForecast<S> grid_clearance(const MinSnapSegment<S>& seg, const Vec3<S>& end, const ForecastGrid<S>& g,
-                                    int stride, int* argmin = nullptr) noexcept {
-  S best2 = std::numeric_limits<S>::infinity(), last2 = best2;
-  for (int k = 0;; k = std::min(k + std::max(stride, 1), g.samples)) {
-    last2 = grid_sample2(seg, end, g, k);
-    if (last2 < best2 && argmin != nullptr) *argmin = k;
-    best2 = std::min(best2, last2);
-    if (k == g.samples) break;
-  }
-  ClearanceForecast<S> f;
-  f.minimum = std::sqrt(best2);
-  f.final = std::sqrt(last2);
-  return f;
-}
-
-/// Every sample of grid_sample2 at once, into d2[0..samples] (Horner across the samples,
-/// which vectorises; the same operations per sample, so the same numbers). `tau[k]` must be
-/// the normalised times min((0 + t_k) / T, 1) of the segment's duration T.
-template <typename S>
-void grid_all2(const MinSnapSegment<S>& seg, const std::array<S, ForecastGrid<S>::kMaxSamples + 1>& tau,
-               const ForecastGrid<S>& g, std::array<S, ForecastGrid<S>::kMaxSamples + 1>& d2) noexcept {
-  constexpr int N = ForecastGrid<S>::kMaxSamples + 1;
-  const int n = g.samples + 1;
-  std::array<S, N> x, y, z;
-  const auto& cx = seg.axis(axis_x).c;
-  const auto& cy = seg.axis(axis_y).c;
-  const auto& cz = seg.axis(axis_z).c;
-  for (int k = 0; k < n; ++k) {
-    x[k] = cx[7];
-    y[k] = cy[7];
-    z[k] = cz[7];
-  }
-  for (int j = 6; j >= 0; --j)
-    for (int k = 0; k < n; ++k) {
-      x[k] = x[k] * tau[k] + cx[j];
-      y[k] = y[k] * tau[k] + cy[j];
-      z[k] = z[k] * tau[k] + cz[j];
-    }
-  for (int k = 0; k < n; ++k) {
-    const Vec3<S>& s = g.subject[0][k];
-    d2[k] = (x[k] - s.x()) * (x[k] - s.x()) + (y[k] - s.y()) * (y[k] - s.y()) + (z[k] - s.z()) * (z[k] - s.z());
-  }
-  for (int i = 1; i < g.subjects; ++i)
-    for (int k = 0; k < n; ++k) {
-      const Vec3<S>& s = g.subject[static_cast<std::size_t>(i)][k];
-      d2[k] = std::min(d2[k], (x[k] - s.x()) * (x[k] - s.x()) + (y[k] - s.y()) * (y[k] - s.y()) +
-                                  (z[k] - s.z()) * (z[k] - s.z()));
-    }
-}
-}  // namespace detail
-
-/// The forecast of the plan `seg` flown from its local time t0 (holding its end point after
-/// its duration), time 0 being "now" for the subject prediction. Sampled every
-/// horizon / samples: a choice criterion, not a certificate (the escape's clearance over
-/// its own duration is certified separately). `stride` > 1 takes every stride-th of those
-/// samples (and the last): a subset, so its minimum bounds the full one from above, with the
-/// same final distance (exact pruning for a search). The hot loop of an unsafe frame: one
-/// normalised time per sample, the three axes' Horner sums, squared distances.
-/// Against several subjects: the distance to the nearest of them at each sample (an empty set:
-/// infinite clearance).
-template <typename S, int N>
-ClearanceForecast<S> predicted_clearance(const MinSnapSegment<S>& seg, S t0, const SubjectSet<S, N>& subjects,
-                                         S horizon, int samples = 40, int stride = 1, int* argmin = nullptr) noexcept {
-  S best2 = std::numeric_limits<S>::infinity(), last2 = best2;
-  for (int k = 0;; k = std::min(k + std::max(stride, 1), samples)) {
-    last2 = detail::clearance_sample2(seg, t0, subjects, horizon, samples, k);
-    if (last2 < best2 && argmin != nullptr) *argmin = k;
-    best2 = std::min(best2, last2);
-    if (k == samples) break;
-  }
-  ClearanceForecast<S> f;
-  f.minimum = std::sqrt(best2);
-  f.final = std::sqrt(last2);
-  return f;
-}
-
-/// One subject (the paper's case).
-template <typename S>
-ClearanceForecast<S> predicted_clearance(const MinSnapSegment<S>& seg, S t0, const SubjectPrediction<S>& subject,
-                                         S horizon, int samples = 40, int stride = 1, int* argmin = nullptr) noexcept {
-  return predicted_clearance(seg, t0, SubjectSet<S, 1>(subject), horizon, samples, stride, argmin);
-}
-
-/// Same for a drone that holds `position` (no segment to fly), against several subjects.
-template <typename S, int N>
-ClearanceForecast<S> predicted_clearance(const Vec3<S>& position, const SubjectSet<S, N>& subjects, S horizon,
-                                         int samples = 40) noexcept {
-  ClearanceForecast<S> f;
-  for (int k = 0; k <= samples; ++k) {
-    S d = std::numeric_limits<S>::infinity();
-    for (int i = 0; i < subjects.size(); ++i) {
-      const S di = (position - subjects[i].at(horizon * S(k) / S(samples))).norm();
-      d = i == 0 ? di : std::min(d, di);
-    }
-    f.final = d;
-    f.minimum = std::min(f.minimum, f.final);
-  }
-  return f;
-}
-
-/// One subject.
-template <typename S>
-ClearanceForecast<S> predicted_clearance(const Vec3<S>& position, const SubjectPrediction<S>& subject, S horizon,
-                                         int samples = 40) noexcept {
-  return predicted_clearance(position, SubjectSet<S, 1>(subject), horizon, samples);
+constexpr std::string_view to_string(EscapeSearch s) noexcept {
+  return s == EscapeSearch::sequential ? "sequential" : "deferred";
 }
 
 template <typename S>
@@ -283,6 +77,7 @@ struct EscapeParams {
   /// (a refiner that has lost the subject, a tracker that has dropped it).
   S subject_memory = S(1);
   S hysteresis = S(0.02);  ///< m: SafetyGuard escapes only when that gains at least this much clearance
+  EscapeSearch search = EscapeSearch::deferred;
 
   void validate() const {
     if (!(horizon > S(0)) || !std::isfinite(horizon)) throw InvalidParameter("escape.horizon", "must be finite and > 0");
@@ -324,6 +119,7 @@ struct EscapeOutput {
   S certified_clearance = S(0);         ///< proven lower bound over the segment's duration, m
   Vec3<S> target = Vec3<S>::Zero();     ///< end point of `segment`
   int candidates = 0;                   ///< segments evaluated
+  int fallbacks = 0;                    ///< deferred search: 1 when the sequential search had to decide
 };
 
 /// Chooses the escape segment (see the file comment). Stateless apart from its parameters.
@@ -428,9 +224,9 @@ class EscapePlanner {
       c.T = T;
       c.down = u.z() < S(0);
       c.target = start.position + len * u;
-      const Vec3<S> look = filmed.at(T) - c.target;
-      const S facing = look.head(2).norm() > S(1e-6) ? std::atan2(look.y(), look.x()) : start.yaw;
-      fam.retarget(start, c.target, facing);
+      // x, y, z only (the yaw axis is set by dynamics(), facing the subject): the forecast,
+      // the floor and the sampled dynamics need no more, and most candidates stop there.
+      fam.retarget_position(start, c.target);
       c.seg = fam.at(T);
       ++out.candidates;
       c.ti = ti;
@@ -438,9 +234,14 @@ class EscapePlanner {
       c.end = detail::end_point(c.seg);
       c.last2 = sample2(c, p_.samples);
     };
-    // Its certified dynamics; a yaw rate too high facing the subject: the same move keeping
-    // the heading (x, y, z and so the forecast unchanged: only the yaw axis differs).
+    // Its certified dynamics, facing the subject's predicted position at its end; a yaw rate
+    // too high facing it: the same move keeping the heading (x, y, z and so the forecast
+    // unchanged: each axis is solved on its own, only the yaw axis differs).
     auto dynamics = [&](Candidate& c) {
+      const Vec3<S> look = filmed.at(c.T) - c.target;
+      const S facing = look.head(2).norm() > S(1e-6) ? std::atan2(look.y(), look.x()) : start.yaw;
+      fam.retarget(start, c.target, facing);
+      c.seg = fam.at(c.T);
       CheckResult<S> dyn = check_dynamics(c.seg, lim_, depth_);
       if (dyn.violation == Violation::yaw_rate) {
         fam.retarget(start, c.target, start.yaw);
@@ -510,9 +311,22 @@ class EscapePlanner {
     };
     // Certifies the clearance c claims over its own duration (which may outlast the horizon):
     // the sampled minimum over [0, T], never more than asked, with 5 % slack; then c is the best.
+    // The sampled minimum over [0, T] is predicted_clearance(seg, 0, subjects, T, samples) on a
+    // grid of T (every sample at once: the same numbers).
+    detail::ForecastGrid<S> own;
+    std::array<S, detail::ForecastGrid<S>::kMaxSamples + 1> own_tau{}, own_d2{};
+    auto own_minimum = [&](const Candidate& c) {
+      if (!own.set(subjects, c.T, p_.samples)) return predicted_clearance(c.seg, S(0), subjects, c.T, p_.samples).minimum;
+      for (int k = 0; k <= own.samples; ++k) own_tau[k] = std::min((S(0) + own.t[k]) / c.T, S(1));
+      detail::grid_all2(c.seg, own_tau, own, own_d2);
+      const auto& d2 = own_d2;
+      S best2 = std::numeric_limits<S>::infinity();
+      for (int k = 0; k <= own.samples; ++k) best2 = std::min(best2, d2[k]);
+      return std::sqrt(best2);
+    };
     auto accept = [&](const Candidate& c) {
-      const S claim = std::min(wanted, predicted_clearance(c.seg, S(0), subjects, c.T, p_.samples).minimum) * S(0.95);
-      if (!check_clearance(c.seg, subjects, claim, depth_).ok()) return;
+      const S claim = std::min(wanted, own_minimum(c)) * S(0.95);
+      if (!check_clearance(c.seg, subjects, claim, depth_).ok()) return false;
       any = true;
       best_reaches = c.clear.minimum >= wanted;
       best_clear = c.clear;
@@ -522,50 +336,159 @@ class EscapePlanner {
       out.clearance = c.clear;
       out.certified_clearance = claim;
       out.target = c.target;
+      return true;
     };
-    for (int d = 0; d < n_dir; ++d) {
-      Vec3<S> u = Vec3<S>::UnitZ();
-      if (d < kAzimuths * kElevations) {
-        const S az = S(kAz[d / kElevations]) * deg, el = S(kEl[d % kElevations]) * deg;
-        u = std::cos(el) * (std::cos(az) * away + std::sin(az) * side) + std::sin(el) * Vec3<S>::UnitZ();
+    // The directions' sines and cosines, once per process (the same values as computed here).
+    struct Trig {
+      std::array<S, kAzimuths> caz, saz;
+      std::array<S, kElevations> cel, sel;
+    };
+    static const Trig trig = [&] {
+      Trig r{};
+      for (int i = 0; i < kAzimuths; ++i) {
+        const S az = S(kAz[i]) * deg;
+        r.caz[i] = std::cos(az);
+        r.saz[i] = std::sin(az);
       }
-      for (int ti = 0; ti < kDurations; ++ti) {
-        const S T = S(kT[ti]);
-        // Rest-to-rest length at the limits, plus what the current velocity along u carries.
-        S L = p_.length_fraction * std::min(lim_.max_acceleration * T * T / S(7.513), lim_.max_speed * T / S(2.1875)) +
-              std::max(S(0), start.velocity.dot(u)) * T * S(0.5);
-        if (u.z() > S(0)) L = std::min(L, p_.max_climb / u.z());
-        if (u.z() < S(0)) L = std::min(L, std::max(S(0), (start.position.z() - min_z_) / -u.z()));
-        // Once a candidate reaches `wanted`, only shorter moves can win: L grows with T, so
-        // this direction's longer durations cannot (the pruning keeps unsafe frames cheap).
-        if (best_reaches && L >= best_len) break;
-        // Up to two candidates: length L, then 0.6 L if the first is dynamically infeasible
-        // (or, heading down, below the floor) but would otherwise have been chosen. Decided in
-        // the order that is cheapest but gives the same choice as trying them in turn: the
-        // dynamics first (a first candidate that fails them can matter only through a second
-        // one that passes them), the forecast of the first only when the second needs it.
-        if (!(L > S(1e-3))) continue;
-        Candidate c0;
-        build(c0, L, T, ti, u);
-        if (quick_loss(c0)) continue;  // the search stops at c0 here
-        const S L1 = L * S(0.6);
-        const bool has1 = L1 > S(1e-3);
-        int r0 = -1;  // full_pass of c0 (-1: not computed)
-        if (dynamics(c0)) {
-          r0 = full_pass(c0);
-          if (r0 == k_pass) {
-            accept(c0);
+      for (int i = 0; i < kElevations; ++i) {
+        const S el = S(kEl[i]) * deg;
+        r.cel[i] = std::cos(el);
+        r.sel[i] = std::sin(el);
+      }
+      return r;
+    }();
+    // The best-so-far state the ranking compares with (restored by the deferred verification).
+    struct Best {
+      bool reaches = false;
+      ClearanceForecast<S> clear;
+      S len = S(0);
+      int at = -1;
+    };
+    auto set_best = [&](const Best& b) {
+      best_reaches = b.reaches;
+      best_clear = b.clear;
+      best_len = b.len;
+      best_at = b.at;
+    };
+    // Deferred verification (EscapeSearch::deferred): a forecast winner without a sampled
+    // dynamics witness becomes the best at once; only the last one is certified.
+    struct Winner {
+      S len = S(0), T = S(0);
+      int ti = 0;
+      Vec3<S> u = Vec3<S>::Zero();
+      ClearanceForecast<S> clear;
+      int at = 0;
+    };
+    Winner top;
+    int n_won = 0;
+    auto push = [&](const Candidate& c, const Vec3<S>& u) {
+      top = Winner{c.len, c.T, c.ti, u, c.clear, c.at};
+      ++n_won;
+      set_best(Best{c.clear.minimum >= wanted, c.clear, c.len, c.at});
+    };
+    // A sampled speed or acceleration witness (x, y, z only): check_dynamics fails on it first,
+    // so dynamics() is false whatever the heading.
+    const bool limited = std::isfinite(lim_.max_speed) && std::isfinite(lim_.max_acceleration);
+    auto clearly_infeasible = [&](const Candidate& c) {  // check_dynamics' own first step
+      return limited && !sampled_violation(c.seg, lim_).ok();
+    };
+    auto surely_infeasible = [&](const Candidate& c) {
+      return limited && (!sampled_violation(c.seg, lim_).ok() || detail::dense_violation(c.seg, lim_));
+    };
+    auto scan = [&](bool deferred) {
+      for (int d = 0; d < n_dir; ++d) {
+      Vec3<S> u = Vec3<S>::UnitZ();
+        if (d < kAzimuths * kElevations) {
+          const int ia = d / kElevations, ie = d % kElevations;
+          u = trig.cel[ie] * (trig.caz[ia] * away + trig.saz[ia] * side) + trig.sel[ie] * Vec3<S>::UnitZ();
+        }
+        for (int ti = 0; ti < kDurations; ++ti) {
+          const S T = S(kT[ti]);
+          // Rest-to-rest length at the limits, plus what the current velocity along u carries.
+          S L = p_.length_fraction * std::min(lim_.max_acceleration * T * T / S(7.513), lim_.max_speed * T / S(2.1875)) +
+                std::max(S(0), start.velocity.dot(u)) * T * S(0.5);
+          if (u.z() > S(0)) L = std::min(L, p_.max_climb / u.z());
+          if (u.z() < S(0)) L = std::min(L, std::max(S(0), (start.position.z() - min_z_) / -u.z()));
+          // Once a candidate reaches `wanted`, only shorter moves can win: L grows with T, so
+          // this direction's longer durations cannot (the pruning keeps unsafe frames cheap).
+          if (best_reaches && L >= best_len) break;
+          // Up to two candidates: length L, then 0.6 L if the first is dynamically infeasible
+          // (or, heading down, below the floor) but would otherwise have been chosen. Decided in
+          // the order that is cheapest but gives the same choice as trying them in turn: the
+          // forecast first (vectorised, a fraction of a certified dynamics check near the
+          // limits, where every candidate is built), a first candidate that loses it stops the
+          // search there whatever its dynamics; then the dynamics.
+          if (!(L > S(1e-3))) continue;
+          Candidate c0;
+          build(c0, L, T, ti, u);
+          if (quick_loss(c0)) continue;  // the search stops at c0 here
+          const S L1 = L * S(0.6);
+          const bool has1 = L1 > S(1e-3);
+          if (deferred) {  // the forecast and the sampled dynamics only (see verify below)
+            int r0 = -1;
+            if (!clearly_infeasible(c0)) {
+              r0 = full_pass(c0);
+              if (r0 == k_lose) continue;
+              if (r0 == k_pass && !detail::dense_violation(c0.seg, lim_)) {
+                push(c0, u);
+                continue;
+              }
+            }
+            if (!has1) continue;  // infeasible, or k_floor_down: a shorter one may do
+            Candidate c1;
+            build(c1, L1, T, ti, u);
+            if (quick_loss(c1) || surely_infeasible(c1)) continue;
+            if (r0 < 0) r0 = full_pass(c0);
+            if (r0 == k_lose) continue;  // c0 lost: the search would have stopped before c1
+            if (full_pass(c1) == k_pass) push(c1, u);
             continue;
           }
-          if (r0 != k_floor_down || !has1) continue;
+          int r0 = -1;  // full_pass of c0 (-1: not computed)
+          if (dynamics(c0)) {
+            r0 = full_pass(c0);
+            if (r0 == k_pass) {
+              accept(c0);
+              continue;
+            }
+            if (r0 != k_floor_down || !has1) continue;
+          }
+          if (!has1) continue;
+          Candidate c1;
+          build(c1, L1, T, ti, u);
+          if (quick_loss(c1) || !dynamics(c1)) continue;  // c1 could not be chosen, whatever c0's forecast
+          if (r0 < 0) r0 = full_pass(c0);
+          if (r0 == k_lose) continue;  // c0 lost: the search would have stopped before c1
+          if (full_pass(c1) == k_pass) accept(c1);
         }
-        if (!has1) continue;
-        Candidate c1;
-        build(c1, L1, T, ti, u);
-        if (quick_loss(c1) || !dynamics(c1)) continue;  // c1 could not be chosen, whatever c0's forecast
-        if (r0 < 0) r0 = full_pass(c0);
-        if (r0 == k_lose) continue;  // c0 lost: the search would have stopped before c1
-        if (full_pass(c1) == k_pass) accept(c1);
+      }
+    };
+    // The last winner: its certified dynamics (facing, else keeping the heading) and the
+    // clearance it claims. If it passes, it is the answer (what the sequential search answers
+    // when every earlier winner passes too; otherwise at least as good by the ranking, since it
+    // beat every candidate after the one that would have failed). If not, the sequential
+    // search decides.
+    auto reset_search = [&] {
+      any = false;
+      n_won = 0;
+      set_best(Best{false, ClearanceForecast<S>{-std::numeric_limits<S>::infinity(), -std::numeric_limits<S>::infinity()},
+                    S(0), -1});
+    };
+    auto verify = [&]() {
+      if (n_won == 0) return true;  // no forecast winner at all: none feasible, as the sequential search
+      Candidate c;
+      build(c, top.len, top.T, top.ti, top.u);
+      c.clear = top.clear;
+      c.at = top.at;
+      return dynamics(c) && accept(c);
+    };
+    if (p_.search == EscapeSearch::sequential) {
+      scan(false);
+    } else {
+      scan(true);
+      if (!verify()) {
+        ++out.fallbacks;
+        reset_search();
+        scan(false);
       }
     }
     if (!any) return out.status = EscapeStatus::none_feasible;

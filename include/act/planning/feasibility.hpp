@@ -19,6 +19,8 @@
 #include <act/planning/drone_state.hpp>
 #include <act/planning/min_snap_segment.hpp>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <string_view>
 
@@ -111,6 +113,73 @@ CheckResult<S> sampled_violation(const MinSnapSegment<S>& seg, const DynamicLimi
   }
   return {};
 }
+
+namespace detail {
+/// A speed or acceleration witness of `seg` (x, y, z) on 17 samples (vectorised), the largest
+/// of each refined by a parabola through its neighbours: a value above the limit (with the
+/// certificates' slack) proves that check_dynamics rejects the segment, up to rounding. The
+/// escape's candidates sit at the limits from rest, where the peaks (tau = 1/2 for the speed of
+/// a rest-to-rest move) fall between check_dynamics' own six samples.
+template <typename S>
+bool dense_violation(const MinSnapSegment<S>& seg, const DynamicLimits<S>& lim) noexcept {
+  constexpr int n = 16;
+  const S T = seg.duration();
+  const S v2 = lim.max_speed * lim.max_speed * T * T * (S(1) + kRelativeTolerance<S>);
+  const S a2 = lim.max_acceleration * lim.max_acceleration * T * T * T * T * (S(1) + kRelativeTolerance<S>);
+  std::array<std::array<S, 7>, 3> d1c;  // d/dtau and d2/dtau2 coefficients
+  std::array<std::array<S, 6>, 3> d2c;
+  for (int a = 0; a < 3; ++a) {
+    const auto& c = seg.axis(a).c;
+    for (int j = 1; j <= 7; ++j) d1c[a][j - 1] = S(j) * c[j];
+    for (int j = 2; j <= 7; ++j) d2c[a][j - 2] = S(j * (j - 1)) * c[j];
+  }
+  std::array<S, n + 1> tau, sv{}, sa{};
+  for (int k = 0; k <= n; ++k) tau[k] = S(k) / S(n);
+  for (int a = 0; a < 3; ++a) {
+    std::array<S, n + 1> x, y;
+    x.fill(d1c[a][6]);
+    y.fill(d2c[a][5]);
+    for (int j = 5; j >= 0; --j)
+      for (int k = 0; k <= n; ++k) x[k] = x[k] * tau[k] + d1c[a][j];
+    for (int j = 4; j >= 0; --j)
+      for (int k = 0; k <= n; ++k) y[k] = y[k] * tau[k] + d2c[a][j];
+    for (int k = 0; k <= n; ++k) {
+      sv[k] += x[k] * x[k];
+      sa[k] += y[k] * y[k];
+    }
+  }
+  int iv = 0, ia = 0;
+  bool over = false;
+  for (int k = 0; k <= n; ++k) {
+    over = over || sv[k] > v2 || sa[k] > a2;
+    if (sv[k] > sv[iv]) iv = k;
+    if (sa[k] > sa[ia]) ia = k;
+  }
+  if (over) return true;
+  auto at = [&](S t, S& v, S& ac) {
+    v = S(0);
+    ac = S(0);
+    for (int a = 0; a < 3; ++a) {
+      S x = d1c[a][6], y = d2c[a][5];
+      for (int j = 5; j >= 0; --j) x = x * t + d1c[a][j];
+      for (int j = 4; j >= 0; --j) y = y * t + d2c[a][j];
+      v += x * x;
+      ac += y * y;
+    }
+  };
+  auto vertex = [&](const std::array<S, n + 1>& g, int i) {  // of the parabola through i - 1, i, i + 1
+    if (i <= 0 || i >= n) return tau[i];
+    const S den = g[i - 1] - S(2) * g[i] + g[i + 1];
+    if (!(den < S(0))) return tau[i];
+    return std::clamp((S(i) - S(0.5) * (g[i + 1] - g[i - 1]) / den) / S(n), S(0), S(1));
+  };
+  S x, y;
+  at(vertex(sv, iv), x, y);
+  if (x > v2 || y > a2) return true;
+  at(vertex(sa, ia), x, y);
+  return x > v2 || y > a2;
+}
+}  // namespace detail
 
 /// Certified speed, acceleration and yaw-rate check of a segment. Limits may be +inf
 /// (that bound is then skipped). depth: subdivision depth of the certificate.
