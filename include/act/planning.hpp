@@ -6,6 +6,7 @@
 #include <act/planning/escape.hpp>
 #include <act/planning/drone_state.hpp>
 #include <act/planning/feasibility.hpp>
+#include <act/planning/forecast.hpp>
 #include <act/planning/min_snap_kkt.hpp>
 #include <act/planning/min_snap_segment.hpp>
 #include <act/planning/minimal_time.hpp>
@@ -13,5 +14,6 @@
 #include <act/planning/replanner.hpp>
 #include <act/planning/safety_guard.hpp>
 #include <act/planning/safety_sphere.hpp>
+#include <act/planning/subjects.hpp>
 #include <act/planning/timed_plan.hpp>
 #include <act/planning/trapezoidal_time.hpp>
