@@ -15,8 +15,11 @@
 #include <act/perception/rendered_perception.hpp>
 #include <act/refinement/kalman_refiner.hpp>
 #include <act/render/footage_renderer.hpp>
+#include <act/sim/group_systems.hpp>
 #include <act/sim/systems.hpp>
 #include <act/sim/writers.hpp>
+#include <act/viewpoint/body_model.hpp>
+#include <act/viewpoint/group_view.hpp>
 #include <act/viewpoint/metrics.hpp>
 
 #include <act_apps/cli.hpp>
@@ -56,6 +59,8 @@ enum class Perception { perfect, stereo, rendered };
 
 struct Options {
   std::vector<std::string> clip_args;
+  std::string partner_arg;  // issue 14: the partner's clip, same take and frame as --clip
+  act::viewpoint::GroupViewMethod group_view = act::viewpoint::GroupViewMethod::visible_spread;
   std::string clips_dir;
   std::vector<std::string> sets;
   std::vector<std::string> systems{"act", "activetrack"};
@@ -102,7 +107,9 @@ struct Options {
   int video_width = 640;
 };
 
-std::string system_label(const std::string& sys) { return sys == "act" ? "ACT" : "Active Track"; }
+std::string system_label(const std::string& sys) {
+  return sys == "act" ? "ACT" : sys == "act-target" ? "ACT target" : sys == "act-group" ? "ACT group" : "Active Track";
+}
 
 act::planning::ReplanParams<double> plan_params(const Options& o);
 
@@ -229,6 +236,31 @@ double spread(const act::SkeletonFrame<double>& f, const Eigen::Vector3d& c, dou
   return act::viewpoint::projected_spread(f, act::CameraPose<double>{c, yaw, pitch}, g_camera).image_fraction;
 }
 
+// The pair's metrics (issue 14): the group's best view of the true poses (the group view's
+// descriptor, no history, no cost of moving) and the mutual occlusion (body_model.hpp).
+act::viewpoint::GroupViewMethod g_group_method = act::viewpoint::GroupViewMethod::visible_spread;
+bool group_best_view(const act::SkeletonFrame<double>& a, const act::SkeletonFrame<double>& b, Eigen::Vector3d& centre,
+                     Eigen::Vector3d& direction) {
+  act::viewpoint::GroupViewParams<double> gp;
+  gp.method = g_group_method;
+  gp.camera = g_camera;
+  gp.move_weight = 0;
+  act::viewpoint::GroupViewSelector<double, 2> sel(gp);
+  act::viewpoint::GroupPoses<double, 2> P;
+  P.pose = {&a, &b};
+  P.count = 2;
+  Eigen::Vector3d c;
+  if (!act::centroid(a, c)) return false;
+  const auto g = sel.update(P, 0.0, act::CameraPose<double>{Eigen::Vector3d(c + Eigen::Vector3d(5, 0, 1)), 0, 0});
+  if (g.subjects < 2 || g.view.descriptor_status != act::viewpoint::DescriptorStatus::ok) return false;
+  centre = g.view.subject_centre;
+  direction = g.view.best_view;
+  return true;
+}
+double mutual_occlusion(const act::SkeletonFrame<double>& a, const act::SkeletonFrame<double>& b, const Eigen::Vector3d& eye) {
+  return act::viewpoint::mutual_occlusion(a, b, eye);
+}
+
 double g_mount_pitch = -15 * kDeg;
 /// Valid true joints inside the stereo rig's left image (act::sim::StereoNoise's geometry).
 int stereo_joints_in_view(const act::SkeletonFrame<double>& f, const Eigen::Vector3d& pos, double yaw) {
@@ -245,11 +277,22 @@ struct ClipRun {
 };
 
 ClipResult run_system(const std::string& sys, const act::sim::ClipReplay& clip, const std::string& name,
-                      const Options& o, const act::sim::SimParams& sp) {
+                      const Options& o, const act::sim::SimParams& sp, const act::sim::ClipReplay* partner_clip = nullptr) {
   act::sim::PerfectPerception perfect;
   auto sp_stereo = o.stereo;
   sp_stereo.seed = o.seed;
   act::sim::StereoPerception stereo({}, sp_stereo, o.stereo_mount_pitch_deg * kDeg);
+  // The partner's own perception (same model, its own noise stream: seed + 1).
+  act::sim::PerfectPerception partner_perfect;
+  auto sp_stereo2 = sp_stereo;
+  sp_stereo2.seed = o.seed + 1;
+  act::sim::StereoPerception partner_stereo({}, sp_stereo2, o.stereo_mount_pitch_deg * kDeg);
+  act::sim::Partner partner;
+  if (partner_clip != nullptr) {
+    partner.clip = partner_clip;
+    partner.perception = o.perception == Perception::stereo ? static_cast<act::sim::PerceptionModel*>(&partner_stereo)
+                                                            : static_cast<act::sim::PerceptionModel*>(&partner_perfect);
+  }
   std::unique_ptr<act::perception::OpenPoseDetector> openpose;
   std::unique_ptr<act::perception::RenderedPerception> rendered;
   if (o.perception == Perception::rendered) {
@@ -273,10 +316,20 @@ ClipResult run_system(const std::string& sys, const act::sim::ClipReplay& clip, 
     const auto p = act_params(o);
     if (o.refiner == Refiner::kalman) {
       act::sim::ActSystem<act::refinement::KalmanRefiner<double>> s(p);
-      return act::sim::simulate<act::sim::Segment>(clip, s, perception, sp, name, sys);
+      return act::sim::simulate<act::sim::Segment>(clip, s, perception, sp, name, sys, partner);
     }
     act::sim::ActSystem<> s(p, refiner_params(o));
-    return act::sim::simulate<act::sim::Segment>(clip, s, perception, sp, name, sys);
+    return act::sim::simulate<act::sim::Segment>(clip, s, perception, sp, name, sys, partner);
+  }
+  if (sys == "act-target" || sys == "act-group") {  // the partner known (checked: --partner given, polynomial refiner)
+    act::sim::GroupActSystem::Core::Params gp;
+    gp.loop = act_params(o);
+    gp.view.method = o.group_view;
+    gp.view.camera = sp.camera;
+    gp.mode = sys == "act-group" ? act::cinematographer::GroupMode::group : act::cinematographer::GroupMode::target;
+    gp.target = 0;
+    act::sim::GroupActSystem s(gp, refiner_params(o));
+    return act::sim::simulate<act::sim::Segment>(clip, s, perception, sp, name, sys, partner);
   }
   act::cinematographer::ActiveTrackParams<double> ap;
   ap.planning = plan_params(o);
@@ -285,13 +338,18 @@ ClipResult run_system(const std::string& sys, const act::sim::ClipReplay& clip, 
   ap.escape_on_danger = o.escape;
   ap.escape.horizon = o.escape_horizon;
   ap.escape.margin = o.escape_margin;
+  if (partner_clip != nullptr) {  // the pair's centroid (a tracker's box around both)
+    act::sim::PairActiveTrackSystem s(ap);
+    s.set_first_poses(clip.frame(0), partner_clip->frame(0));
+    return act::sim::simulate<act::sim::Segment>(clip, s, perception, sp, name, sys, partner);
+  }
   act::sim::ActiveTrackSystem s(ap);
   s.set_first_pose(clip.frame(0));
   return act::sim::simulate<act::sim::Segment>(clip, s, perception, sp, name, sys);
 }
 
 void render_video(const ClipRun& run, const act::sim::ClipReplay& clip, const std::vector<std::string>& systems,
-                  const Options& o, const fs::path& dir) {
+                  const Options& o, const fs::path& dir, const act::sim::ClipReplay* partner = nullptr) {
   act::PinholeCamera<double> cam;  // the filming camera at the footage's resolution
   cam.width = o.video_width;
   cam.height = o.video_width * 9 / 16;
@@ -313,7 +371,16 @@ void render_video(const ClipRun& run, const act::sim::ClipReplay& clip, const st
                         ? (std::to_string(static_cast<int>(std::lround(f.angle_to_best_view_deg))) + " deg").c_str()
                         : "n/a");
       act::render::Overlay ov{system_label(systems[s]) + "   " + run.name, l2, act::sim::to_string(f.status)};
-      R.render(clip.frame(k), {f.position, f.camera_yaw, f.gimbal_pitch}, ov, views[s]);
+      if (partner != nullptr) {
+        char l3[160];
+        std::snprintf(l3, sizeof l3, "%s   both in frame %s   occlusion %d%%", act::sim::to_string(f.status).c_str(),
+                      f.pair.both_in_frame ? "yes" : "no",
+                      std::isfinite(f.pair.occlusion) ? static_cast<int>(std::lround(100 * f.pair.occlusion)) : 0);
+        ov.line3 = l3;
+        R.render_pair(clip.frame(k), partner->frame(k), {f.position, f.camera_yaw, f.gimbal_pitch}, ov, views[s]);
+      } else {
+        R.render(clip.frame(k), {f.position, f.camera_yaw, f.gimbal_pitch}, ov, views[s]);
+      }
     }
     act::render::compose_side_by_side(views, both);
     if (!w) w = std::make_unique<act::render::FootageWriter>(dir / "footage.avi", o.rate, both.size());
@@ -377,6 +444,16 @@ int main(int argc, char** argv) {
   app.add_option("--clip", o.clip_args, "A clip file (.amc with its .asf beside it, or .bvh), a clip name looked up in "
                                        "$ACT_MOCAP_DIR (e.g. 02_01), or synthetic:walker / synthetic:dancer. Repeatable.")
       ->check(act::apps::clip_exists())->group(g_in);
+  app.add_option("--partner", o.partner_arg, "The partner's clip, recorded in the same take and capture frame as the one "
+                                            "--clip (e.g. --clip 60_01 --partner 61_01, the CMU salsa couple): both are replayed, "
+                                            "every system is also scored on the pair (both in frame, mutual occlusion, the group's "
+                                            "best view, distance to each), and the systems act-target / act-group know the partner.")
+      ->check(act::apps::clip_exists())->group(g_in);
+  add_choice(app, "--group-view", o.group_view,
+             {{"spread", act::viewpoint::GroupViewMethod::visible_spread}, {"pca", act::viewpoint::GroupViewMethod::pca_union}},
+             "With --partner: the group's view: spread (the visible projected area of both bodies, sampled) or pca (Eq. 5 on "
+             "the union of the joints); act-group flies it and the metric angle_to_group_view uses it.")
+      ->group(g_in);
   app.add_option("--clips", o.clips_dir, "Every .amc and .bvh file in this directory (batch).")->check(CLI::ExistingDirectory)->group(g_in);
   app.add_option("--set", o.sets, "A named clip set: 'slow' (walks, 135_06, 120_09/11, zombie) or 'fast' (dances, runs) from "
                                   "$ACT_MOCAP_DIR, or 'synthetic' (the built-in walker and dancer, the default without a clip). "
@@ -385,8 +462,12 @@ int main(int argc, char** argv) {
   app.add_option("--duration", o.duration, "Use only the first SECONDS of each clip (0 = whole clip).")
       ->check(finite_range(0, 3600, "s"))->group(g_in);
   const char* g_out = "Output";
-  app.add_option("--systems", o.systems, "Comma-separated systems to compare: act, activetrack (the plots need both).")
-      ->delimiter(',')->check(act::apps::one_of({"act", "activetrack"}))->capture_default_str()->group(g_out);
+  auto* systems_opt =
+      app.add_option("--systems", o.systems, "Comma-separated systems to compare: act, activetrack (the plots need exactly these two); "
+                                          "with --partner also act-target (ACT aimed at the --clip subject, the partner an obstacle) and "
+                                          "act-group (ACT filming the pair); with --partner the default is all four, activetrack "
+                                          "following the pair's centroid and act not knowing the partner.")
+          ->delimiter(',')->check(act::apps::one_of({"act", "act-target", "act-group", "activetrack"}))->capture_default_str()->group(g_out);
   app.add_option("--out", o.out, "Output directory (created).")->check(act::apps::output_dir())->capture_default_str()->group(g_out);
   app.add_flag("--video", o.video, "Render footage.avi (MJPG) per clip: each system's camera side by side, and still.png "
                                    "(the frames at 1/4, 1/2 and 3/4 of the clip).")
@@ -543,11 +624,25 @@ int main(int argc, char** argv) {
 
   try {
     // 1. Every combination of options, before anything is loaded or written.
+    const bool with_partner = !o.partner_arg.empty();
+    if (with_partner && systems_opt->count() == 0) o.systems = {"act", "act-target", "act-group", "activetrack"};
     std::vector<std::string> systems;
-    for (const char* sys : {"act", "activetrack"})  // one order for every table and plot (ACT first)
+    for (const char* sys : {"act", "act-target", "act-group", "activetrack"})  // one order for every table and plot (ACT first)
       if (std::find(o.systems.begin(), o.systems.end(), sys) != o.systems.end()) systems.push_back(sys);
     if (systems.empty()) throw UsageError("--systems: none given (act, activetrack)");
     if (systems.size() != o.systems.size()) throw UsageError("--systems: a system is named twice");
+    for (const auto& sys : systems)
+      if ((sys == "act-target" || sys == "act-group") && !with_partner)
+        throw UsageError("--systems " + sys + ": needs --partner (the second subject it knows)");
+    if (with_partner) {
+      if (o.clip_args.size() != 1 || !o.clips_dir.empty() || !o.sets.empty())
+        throw UsageError("--partner: give exactly one --clip (the subject), no --clips or --set");
+      if (o.perception == Perception::rendered) throw UsageError("--partner: --perception perfect or stereo (the renderer draws one person)");
+      if (o.refiner == Refiner::kalman && (std::find(systems.begin(), systems.end(), "act-target") != systems.end() ||
+                                           std::find(systems.begin(), systems.end(), "act-group") != systems.end()))
+        throw UsageError("--partner: act-target and act-group use the polynomial refiner (--refiner polynomial)");
+    }
+    g_group_method = o.group_view;
     check_combinations(o);
     if (!o.model.empty()) {  // load the network once now: a bad file is a usage error, before anything is written
       try {
@@ -598,6 +693,11 @@ int main(int argc, char** argv) {
     sp.projected_spread = &spread;
     g_mount_pitch = o.stereo_mount_pitch_deg * kDeg;
     sp.stereo_joints_in_view = &stereo_joints_in_view;
+    if (with_partner) {
+      sp.group_best_view = &group_best_view;
+      sp.mutual_occlusion = &mutual_occlusion;
+      sp.pair_radius_m = o.safety_radius;
+    }
     sp.validate();
     // SGBM splits its work by OpenCV's thread count: one thread keeps rendered runs
     // identical on every machine (and the sets run as parallel processes instead).
@@ -635,6 +735,33 @@ int main(int argc, char** argv) {
       }
     }
 
+    // 3b. The partner: the same take, in the same capture frame, at the same rate and length.
+    std::unique_ptr<act::sim::ClipReplay> partner;
+    if (with_partner) {
+      const auto src = act::apps::find_clip(o.partner_arg);
+      auto seq = act::mocap::resample(act::apps::load(src), o.rate);
+      const std::size_t n = replays.front().size();
+      if (seq.size() < n) {
+        char b[256];
+        std::snprintf(b, sizeof b, "--partner: '%s' has %zu frames at %g Hz, fewer than the subject's %zu: not the same take",
+                      src.name.c_str(), seq.size(), o.rate, n);
+        throw UsageError(b);
+      }
+      seq.times.resize(n);
+      seq.frames.resize(n);
+      partner = std::make_unique<act::sim::ClipReplay>(std::move(seq));
+      double pitch = 0;
+      const act::sim::DroneState start = act::sim::initial_state(replays.front().frame(0), sp.initial, pitch);
+      Eigen::Vector3d c;
+      act::centroid(partner->frame(0), c);
+      if ((start.position - c).norm() < o.safety_radius) {
+        char b[256];
+        std::snprintf(b, sizeof b, "--start-distance / --start-bearing: the drone would start %.2f m from the partner's centre, "
+                      "inside the %.2f m safety sphere (--safety-radius)", (start.position - c).norm(), o.safety_radius);
+        throw UsageError(b);
+      }
+    }
+
     // 4. Run and write.
     if (no_clip)
       std::cerr << "act_sim: no clip given: filming the built-in synthetic walker and dancer "
@@ -646,7 +773,7 @@ int main(int argc, char** argv) {
     std::vector<std::string> set_order;
     std::map<std::string, std::map<std::string, act::sim::AngleHistogram>> hist;  // set -> system -> histogram
     const bool bar = !o.quiet && sources.size() > 1;
-    const bool plots = o.plots && systems.size() == 2 && have_gnuplot();
+    const bool plots = o.plots && systems.size() == 2 && systems[0] == "act" && systems[1] == "activetrack" && have_gnuplot();
     for (std::size_t i = 0; i < sources.size(); ++i) {
       const std::string& set = sources[i].first;
       const std::string& name = sources[i].second.name;
@@ -661,9 +788,9 @@ int main(int argc, char** argv) {
       const fs::path dir = out / name;
       fs::create_directories(dir);
       for (const auto& sys : systems) {
-        ClipResult r = run_system(sys, clip, name, o, sp);
-        act::sim::write_frames_csv(dir / (sys + "_frames.csv"), r.frames);
-        act::sim::write_path_csv(dir / (sys + "_path.csv"), r.path);
+        ClipResult r = run_system(sys, clip, name, o, sp, partner.get());
+        act::sim::write_frames_csv(dir / (sys + "_frames.csv"), r.frames, with_partner);
+        act::sim::write_path_csv(dir / (sys + "_path.csv"), r.path, with_partner);
         written.add(dir / (sys + "_frames.csv"));
         written.add(dir / (sys + "_path.csv"));
         hist[set][sys].merge(r.summary.angles);
@@ -671,7 +798,7 @@ int main(int argc, char** argv) {
         run.by_system.emplace(sys, std::move(r));
       }
       if (o.video) {
-        render_video(run, clip, systems, o, dir);
+        render_video(run, clip, systems, o, dir, partner.get());
         written.add(dir / "footage.avi");
         written.add(dir / "still.png");
       }
@@ -724,6 +851,20 @@ int main(int argc, char** argv) {
       std::printf("%-12s %-12s %6ld %7s%% %8.1f %7s%% %8.2f %8.2f %6ld %6ld %7ld  %s\n", s.clip.c_str(), s.system.c_str(),
                   s.frames, pct(s.angles.fraction_within_30()).c_str(), s.mean_angle_deg, pct(s.fraction_in_frame).c_str(),
                   s.min_distance_m, s.max_speed, s.speed_violations, s.acceleration_violations, s.replans, st.c_str());
+    }
+    if (with_partner) {
+      std::printf("\nThe pair (%s with partner %s): both = every joint of both in frame; occlusion = mean fraction of both "
+                  "bodies' joints hidden by the other (capsules per bone); group30 = within 30 deg of the group's best view (%s)\n",
+                  sources.front().second.name.c_str(), o.partner_arg.c_str(), std::string(act::viewpoint::to_string(o.group_view)).c_str());
+      std::printf("%-12s %-12s %7s %9s %9s %8s %9s %9s %9s %9s\n", "clip", "system", "both%", "occl_mean", "occl_frm%", "group30",
+                  "min_d_sub", "min_d_par", "frm<r_sub", "frm<r_par");
+      for (const auto& s : summaries) {
+        const auto& P = s.pair;
+        std::printf("%-12s %-12s %6s%% %9.3f %8s%% %7s%% %9.2f %9.2f %9ld %9ld\n", s.clip.c_str(), s.system.c_str(),
+                    pct(P.fraction_both_in_frame).c_str(), P.mean_occlusion, pct(P.fraction_occluded).c_str(),
+                    pct(P.group_angles.fraction_within_30()).c_str(), s.min_distance_m, P.min_partner_distance_m,
+                    P.frames_lead_within_radius, P.frames_partner_within_radius);
+      }
     }
     if (o.perception == Perception::rendered) {
       // What the rendered perception delivered (ClipSummary::perception; see docs/perception.md).

@@ -77,6 +77,7 @@ struct RenderStyle {
   cv::Scalar ground{96, 128, 96};
   cv::Scalar grid{150, 180, 150};
   cv::Scalar limb{40, 40, 230};
+  cv::Scalar partner_limb{200, 60, 160};  ///< the second person of render_pair (issue 14)
   cv::Scalar joint{20, 220, 250};
   cv::Scalar centre{255, 255, 255};
   cv::Scalar text{255, 255, 255};
@@ -112,18 +113,7 @@ class FootageRenderer {
     out.setTo(style_.sky);
     const Projector P(cam_, camera);
     draw_ground(P, pose, camera, out);
-    // Limbs, then joints on top.
-    for (const Limb& l : kLimbs) {
-      if (!pose.is_valid(l.a) || !pose.is_valid(l.b)) continue;
-      cv::Point2d a, b;
-      if (P.project_segment(pose.position(l.a), pose.position(l.b), a, b))
-        cv::line(out, a, b, style_.limb, style_.limb_thickness_px, cv::LINE_AA);
-    }
-    for (int j = 0; j < kJointCount; ++j) {
-      if (!pose.valid.test(static_cast<std::size_t>(j))) continue;
-      cv::Point2d u;
-      if (P.project(pose.positions.col(j), u)) cv::circle(out, u, style_.joint_radius_px, style_.joint, -1, cv::LINE_AA);
-    }
+    draw_skeleton(P, pose, style_.limb, out);
     // Frame centre: a small cross, where Active Track keeps the subject.
     const cv::Point c(cam_.width / 2, cam_.height / 2);
     const int s = std::max(6, cam_.width / 80);
@@ -132,7 +122,50 @@ class FootageRenderer {
     draw_text(overlay, out);
   }
 
+  /// Two people (a couple): the one farther from the camera first, so the nearer one is drawn
+  /// over it (painter's order: who hides whom reads in the footage); `b` in partner_limb.
+  void render_pair(const SkeletonFrame<double>& a, const SkeletonFrame<double>& b, const CameraPose<double>& camera,
+                   const Overlay& overlay, cv::Mat& out) const {
+    out.create(cam_.height, cam_.width, CV_8UC3);
+    out.setTo(style_.sky);
+    const Projector P(cam_, camera);
+    SkeletonFrame<double> both = a;  // the ground grid is centred on the pair
+    Eigen::Vector3d ca, cb;
+    const bool ha = centroid(a, ca), hb = centroid(b, cb);
+    if (ha && hb)
+      for (int j = 0; j < kJointCount; ++j) both.positions.col(j) = a.positions.col(j) + 0.5 * (cb - ca);
+    draw_ground(P, both, camera, out);
+    const bool a_first = !(ha && hb) || (ca - camera.position).norm() >= (cb - camera.position).norm();
+    if (a_first) {
+      draw_skeleton(P, a, style_.limb, out);
+      draw_skeleton(P, b, style_.partner_limb, out);
+    } else {
+      draw_skeleton(P, b, style_.partner_limb, out);
+      draw_skeleton(P, a, style_.limb, out);
+    }
+    const cv::Point c(cam_.width / 2, cam_.height / 2);
+    const int s = std::max(6, cam_.width / 80);
+    cv::line(out, c - cv::Point(s, 0), c + cv::Point(s, 0), style_.centre, 2, cv::LINE_AA);
+    cv::line(out, c - cv::Point(0, s), c + cv::Point(0, s), style_.centre, 2, cv::LINE_AA);
+    draw_text(overlay, out);
+  }
+
  private:
+  /// Limbs, then joints on top.
+  void draw_skeleton(const Projector& P, const SkeletonFrame<double>& pose, const cv::Scalar& limb, cv::Mat& out) const {
+    for (const Limb& l : kLimbs) {
+      if (!pose.is_valid(l.a) || !pose.is_valid(l.b)) continue;
+      cv::Point2d a, b;
+      if (P.project_segment(pose.position(l.a), pose.position(l.b), a, b))
+        cv::line(out, a, b, limb, style_.limb_thickness_px, cv::LINE_AA);
+    }
+    for (int j = 0; j < kJointCount; ++j) {
+      if (!pose.valid.test(static_cast<std::size_t>(j))) continue;
+      cv::Point2d u;
+      if (P.project(pose.positions.col(j), u)) cv::circle(out, u, style_.joint_radius_px, style_.joint, -1, cv::LINE_AA);
+    }
+  }
+
   void draw_ground(const Projector& P, const SkeletonFrame<double>& pose, const CameraPose<double>& camera,
                    cv::Mat& out) const {
     // The horizon: the image row of a horizontal direction straight ahead; the ground

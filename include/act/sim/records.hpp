@@ -38,6 +38,16 @@ struct FrameRecord {
   StatusCode status;                     ///< what the system decided at t and why (to_string for the text)
   int retries = 0;                       ///< time stretches the planner needed (Sec. IV.B)
   Eigen::Vector3d target = Eigen::Vector3d::Constant(kNaN);  ///< the viewpoint aimed at (NaN: none)
+  /// With a partner (simulate's Partner; issue 14): the second subject's truth and the pair's metrics.
+  struct Pair {
+    Eigen::Vector3d partner_centre = Eigen::Vector3d::Constant(kNaN);  ///< truth, mean of the valid joints
+    double partner_distance_m = kNaN;       ///< camera to the partner's centre
+    double partner_nearest_joint_m = kNaN;  ///< camera to the partner's nearest true joint
+    bool partner_in_frame = false;          ///< every true joint of the partner inside the FOV
+    bool both_in_frame = false;             ///< in_frame && partner_in_frame
+    double occlusion = kNaN;                ///< mutual occlusion: fraction of both bodies' joints hidden by the other (body_model.hpp)
+    double angle_to_group_view_deg = kNaN;  ///< viewing line against the group's best view of the true poses
+  } pair;
 };
 
 /// One sample of the flown path, taken `substeps` times per frame interval.
@@ -48,6 +58,7 @@ struct PathSample {
   Eigen::Vector3d acceleration = Eigen::Vector3d::Zero();
   double yaw = 0;
   double distance_m = kNaN;  ///< to the subject centre interpolated at t
+  double partner_distance_m = kNaN;  ///< to the partner's centre interpolated at t (with a partner)
 };
 
 /// The measured skeleton against the truth, per clip (every perception model): the
@@ -98,6 +109,19 @@ struct ClipSummary {
   std::map<std::string, long> status_counts;  ///< frames per status text (to_string of FrameRecord::status)
   PerceptionSummary perception;
   double wall_time_s = 0;                      ///< simulation time without video
+  /// With a partner (issue 14): the pair's metrics over the clip.
+  struct Pair {
+    bool present = false;
+    double fraction_both_in_frame = kNaN;
+    double mean_occlusion = kNaN;            ///< mean over frames of FrameRecord::Pair::occlusion
+    double fraction_occluded = kNaN;         ///< frames with any joint of either hidden by the other
+    AngleHistogram group_angles;             ///< of angle_to_group_view_deg
+    double mean_group_angle_deg = kNaN;
+    double min_partner_distance_m = kNaN;    ///< over every path sample
+    double min_partner_nearest_joint_m = kNaN;
+    long frames_lead_within_radius = 0;      ///< camera frames closer than SimParams::pair_radius_m to the subject's centre
+    long frames_partner_within_radius = 0;   ///< ... to the partner's centre
+  } pair;
 };
 
 struct ClipResult {

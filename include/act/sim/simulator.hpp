@@ -38,6 +38,7 @@
 #include <cmath>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -60,6 +61,26 @@ struct SystemCommand {
   int retries = 0;
   Eigen::Vector3d target = Eigen::Vector3d::Constant(kNaN);
 };
+
+/// A second subject filmed in the same take (issue 14): its clip, in the same world frame and
+/// at the same rate as the subject's, and its own perception model. A system with
+///   SystemCommand<Plan> step_pair(double t, const SkeletonFrame<double>& subject,
+///                                 const SkeletonFrame<double>& partner, const DroneState&);
+/// is handed both measurements; any other system sees the subject only (the partner is then
+/// unknown to it, but measured all the same).
+struct Partner {
+  const ClipReplay* clip = nullptr;
+  PerceptionModel* perception = nullptr;
+};
+
+namespace detail {
+template <typename System, typename = void>
+struct has_step_pair : std::false_type {};
+template <typename System>
+struct has_step_pair<System, std::void_t<decltype(std::declval<System&>().step_pair(
+                                 0.0, std::declval<const SkeletonFrame<double>&>(), std::declval<const SkeletonFrame<double>&>(),
+                                 std::declval<const DroneState&>()))>> : std::true_type {};
+}  // namespace detail
 
 /// Where the drone starts, relative to the subject's first pose: `distance_m` in front of
 /// the subject (the horizontal facing from the shoulders and the up axis), `height_m`
@@ -101,6 +122,13 @@ struct SimParams {
   /// How many valid joints of the true pose the stereo rig sees from the drone at
   /// (position, body yaw); optional (ClipSummary::perception's out-of-view counts).
   int (*stereo_joints_in_view)(const SkeletonFrame<double>&, const Eigen::Vector3d&, double) = nullptr;
+  /// With a partner: the group's best view of the two true poses (a unit direction from
+  /// `centre`, the group's centre, toward the camera); false = undefined. Optional.
+  bool (*group_best_view)(const SkeletonFrame<double>&, const SkeletonFrame<double>&, Eigen::Vector3d& centre,
+                          Eigen::Vector3d& direction) = nullptr;
+  /// With a partner: the mutual occlusion of the two true poses from a camera position (0..1). Optional.
+  double (*mutual_occlusion)(const SkeletonFrame<double>&, const SkeletonFrame<double>&, const Eigen::Vector3d&) = nullptr;
+  double pair_radius_m = 2;  ///< with a partner: frames closer than this to either subject are counted (the 2 m sphere)
   void validate() const {
     initial.validate();
     camera.validate();
@@ -140,8 +168,11 @@ inline DroneState initial_state(const SkeletonFrame<double>& first, const Initia
 /// Runs `system` over `clip`. `name` and `system_name` label the summary.
 template <typename Plan, typename System>
 ClipResult simulate(const ClipReplay& clip, System& system, PerceptionModel& perception, const SimParams& p,
-                    const std::string& name, const std::string& system_name) {
+                    const std::string& name, const std::string& system_name, const Partner& partner = {}) {
   p.validate();
+  const bool pair = partner.clip != nullptr;
+  if (pair && (partner.perception == nullptr || partner.clip->size() < clip.size()))
+    throw InvalidParameter("Partner", "needs a perception model and at least as many frames as the subject's clip");
   using Traits = PlanTraits<Plan>;
   const auto wall0 = std::chrono::steady_clock::now();
   ClipResult R;
@@ -167,7 +198,12 @@ ClipResult simulate(const ClipReplay& clip, System& system, PerceptionModel& per
     else out = hover;
   };
 
-  SkeletonFrame<double> measured, truth_at;
+  SkeletonFrame<double> measured, truth_at, partner_measured, partner_at;
+  if (pair) partner.perception->reset();
+  ClipSummary::Pair& SP = S.pair;
+  SP.present = pair;
+  long n_both = 0, n_occ = 0, n_occluded = 0;
+  double sum_occ = 0, sum_gangle = 0;
   std::vector<double> angles;
   angles.reserve(clip.size());
   std::vector<double> joint_err, frame_err;  // |measured - true| per joint, per-frame mean
@@ -197,6 +233,20 @@ ClipResult simulate(const ClipReplay& clip, System& system, PerceptionModel& per
           const double d = (s.position - truth_at.positions.col(j)).norm();
           S.min_nearest_joint_m = std::isnan(S.min_nearest_joint_m) ? d : std::min(S.min_nearest_joint_m, d);
         }
+    }
+    if (pair) {
+      partner.clip->pose_at(t, partner_at);
+      Eigen::Vector3d cp;
+      if (centroid(partner_at, cp)) {
+        ps.partner_distance_m = (s.position - cp).norm();
+        SP.min_partner_distance_m =
+            std::isnan(SP.min_partner_distance_m) ? ps.partner_distance_m : std::min(SP.min_partner_distance_m, ps.partner_distance_m);
+        for (int j = 0; j < kJointCount; ++j)
+          if (partner_at.valid.test(static_cast<std::size_t>(j))) {
+            const double d = (s.position - partner_at.positions.col(j)).norm();
+            SP.min_partner_nearest_joint_m = std::isnan(SP.min_partner_nearest_joint_m) ? d : std::min(SP.min_partner_nearest_joint_m, d);
+          }
+      }
     }
     const double v = s.velocity.norm(), a = s.acceleration.norm(), j = s.jerk.norm();
     S.max_speed = std::max(S.max_speed, v);
@@ -251,6 +301,42 @@ ClipResult simulate(const ClipReplay& clip, System& system, PerceptionModel& per
     }
     fr.in_frame = in_frame(truth, CameraPose<double>{state.position, fr.camera_yaw, gimbal}, p.camera, p.in_frame_margin);
     n_in_frame += fr.in_frame ? 1 : 0;
+    if (pair) {
+      const SkeletonFrame<double>& other = partner.clip->frame(k);
+      FrameRecord::Pair& P = fr.pair;
+      Eigen::Vector3d cp;
+      if (centroid(other, cp)) {
+        P.partner_centre = cp;
+        P.partner_distance_m = (state.position - cp).norm();
+        double dmin = kNaN;
+        for (int j = 0; j < kJointCount; ++j)
+          if (other.valid.test(static_cast<std::size_t>(j))) {
+            const double d = (state.position - other.positions.col(j)).norm();
+            dmin = std::isnan(dmin) ? d : std::min(dmin, d);
+          }
+        P.partner_nearest_joint_m = dmin;
+        if (P.partner_distance_m < p.pair_radius_m) ++SP.frames_partner_within_radius;
+      }
+      if (fr.distance_m < p.pair_radius_m) ++SP.frames_lead_within_radius;
+      P.partner_in_frame = in_frame(other, CameraPose<double>{state.position, fr.camera_yaw, gimbal}, p.camera, p.in_frame_margin);
+      P.both_in_frame = fr.in_frame && P.partner_in_frame;
+      n_both += P.both_in_frame ? 1 : 0;
+      if (p.mutual_occlusion != nullptr) {
+        P.occlusion = p.mutual_occlusion(truth, other, state.position);
+        if (std::isfinite(P.occlusion)) {
+          sum_occ += P.occlusion;
+          ++n_occ;
+          n_occluded += P.occlusion > 0 ? 1 : 0;
+        }
+      }
+      Eigen::Vector3d gc, gd;
+      if (p.group_best_view != nullptr && p.group_best_view(truth, other, gc, gd)) {
+        P.angle_to_group_view_deg = angle_to_axis_deg(state.position, gc, gd);
+        SP.group_angles.add(P.angle_to_group_view_deg);
+        if (std::isfinite(P.angle_to_group_view_deg)) sum_gangle += P.angle_to_group_view_deg;
+      }
+      partner.perception->measure(t, other, state.position, state.yaw, partner_measured);
+    }
     perception.measure(t, truth, state.position, state.yaw, measured);
     fr.measured_joints = static_cast<int>(measured.valid.count());
     {
@@ -277,7 +363,13 @@ ClipResult simulate(const ClipReplay& clip, System& system, PerceptionModel& per
     // 3-4. The decision, from the flown state.
     DroneState start = state;
     if (p.replan_from_reference && p.tracking.lag_s > 0) reference(t, start);
-    const SystemCommand<Plan> cmd = system.step(t, measured, start);
+    SystemCommand<Plan> cmd;
+    if constexpr (detail::has_step_pair<System>::value) {
+      if (pair) cmd = system.step_pair(t, measured, partner_measured, start);
+      else cmd = system.step(t, measured, start);
+    } else {
+      cmd = system.step(t, measured, start);
+    }
     fr.status = cmd.status;
     fr.retries = cmd.retries;
     fr.target = cmd.target;
@@ -333,6 +425,12 @@ ClipResult simulate(const ClipReplay& clip, System& system, PerceptionModel& per
     S.median_angle_deg = angles[angles.size() / 2];
   }
   S.fraction_in_frame = S.frames > 0 ? double(n_in_frame) / double(S.frames) : kNaN;
+  if (pair) {
+    SP.fraction_both_in_frame = S.frames > 0 ? double(n_both) / double(S.frames) : kNaN;
+    SP.mean_occlusion = n_occ > 0 ? sum_occ / double(n_occ) : kNaN;
+    SP.fraction_occluded = n_occ > 0 ? double(n_occluded) / double(n_occ) : kNaN;
+    SP.mean_group_angle_deg = SP.group_angles.total > 0 ? sum_gangle / double(SP.group_angles.total) : kNaN;
+  }
   S.mean_projected_spread = n_spread > 0 ? sum_spread / double(n_spread) : kNaN;
   S.rms_jerk = n_jerk > 0 ? std::sqrt(sum_jerk2 / double(n_jerk)) : 0;
   auto quantile = [](std::vector<double>& v, double q) {

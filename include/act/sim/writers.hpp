@@ -64,12 +64,17 @@ inline std::string jstr(const std::string& s) {
 }
 }  // namespace detail
 
-inline void write_frames_csv(const std::filesystem::path& file, const std::vector<FrameRecord>& frames) {
+/// `partner`: a run with a partner (issue 14): the partner's columns follow the usual ones.
+inline void write_frames_csv(const std::filesystem::path& file, const std::vector<FrameRecord>& frames, bool partner = false) {
   auto os = detail::open_out(file);
   os << "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,ax_mps2,ay_mps2,az_mps2,jerk_mps3,yaw_rad,gimbal_pitch_rad,"
         "subject_x_m,subject_y_m,subject_z_m,angle_to_best_view_deg,projected_spread,in_frame,distance_m,"
         "nearest_joint_m,speed_mps,acceleration_mps2,measured_joints,replanned,retries,target_x_m,target_y_m,"
-        "target_z_m,camera_yaw_rad,status\n";
+        "target_z_m,camera_yaw_rad,status";
+  if (partner)
+    os << ",partner_x_m,partner_y_m,partner_z_m,partner_distance_m,partner_nearest_joint_m,partner_in_frame,both_in_frame,"
+          "mutual_occlusion,angle_to_group_view_deg";
+  os << '\n';
   for (const auto& f : frames) {
     using detail::num;
     using detail::vec;
@@ -104,14 +109,27 @@ inline void write_frames_csv(const std::filesystem::path& file, const std::vecto
     vec(os, f.target);
     os << ',';
     num(os, f.camera_yaw);
-    os << ',' << to_string(f.status) << '\n';
+    os << ',' << to_string(f.status);
+    if (partner) {
+      os << ',';
+      vec(os, f.pair.partner_centre);
+      os << ',';
+      num(os, f.pair.partner_distance_m);
+      os << ',';
+      num(os, f.pair.partner_nearest_joint_m);
+      os << ',' << (f.pair.partner_in_frame ? 1 : 0) << ',' << (f.pair.both_in_frame ? 1 : 0) << ',';
+      num(os, f.pair.occlusion);
+      os << ',';
+      num(os, f.pair.angle_to_group_view_deg);
+    }
+    os << '\n';
   }
   if (!os) throw InvalidParameter("output file", "write failed: " + file.string());
 }
 
-inline void write_path_csv(const std::filesystem::path& file, const std::vector<PathSample>& path) {
+inline void write_path_csv(const std::filesystem::path& file, const std::vector<PathSample>& path, bool partner = false) {
   auto os = detail::open_out(file);
-  os << "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,ax_mps2,ay_mps2,az_mps2,yaw_rad,distance_m\n";
+  os << "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,ax_mps2,ay_mps2,az_mps2,yaw_rad,distance_m" << (partner ? ",partner_distance_m\n" : "\n");
   for (const auto& s : path) {
     detail::num(os, s.t);
     os << ',';
@@ -124,6 +142,10 @@ inline void write_path_csv(const std::filesystem::path& file, const std::vector<
     detail::num(os, s.yaw);
     os << ',';
     detail::num(os, s.distance_m);
+    if (partner) {
+      os << ',';
+      detail::num(os, s.partner_distance_m);
+    }
     os << '\n';
   }
   if (!os) throw InvalidParameter("output file", "write failed: " + file.string());
@@ -171,6 +193,25 @@ inline void write_summary_json(std::ostream& os, const ClipSummary& s, const std
   field("max_continuity_error_yaw_jerk_radps3", s.max_continuity_error_yaw_jerk);
   field("path_length_m", s.path_length_m);
   field("wall_time_s", s.wall_time_s);
+  if (s.pair.present) {
+    const ClipSummary::Pair& P = s.pair;
+    const std::string in2 = in + "  ";
+    os << in << "\"pair\": {\n";
+    auto pf = [&](const char* k, double v) {
+      os << in2 << '"' << k << "\": ";
+      jnum(os, v);
+      os << ",\n";
+    };
+    pf("fraction_both_in_frame", P.fraction_both_in_frame);
+    pf("mean_occlusion", P.mean_occlusion);
+    pf("fraction_occluded", P.fraction_occluded);
+    pf("group_view_within_30deg", P.group_angles.fraction_within_30());
+    pf("mean_group_angle_deg", P.mean_group_angle_deg);
+    pf("min_partner_distance_m", P.min_partner_distance_m);
+    pf("min_partner_nearest_joint_m", P.min_partner_nearest_joint_m);
+    os << in2 << "\"frames_subject_within_radius\": " << P.frames_lead_within_radius << ",\n";
+    os << in2 << "\"frames_partner_within_radius\": " << P.frames_partner_within_radius << "\n" << in << "},\n";
+  }
   {
     const PerceptionSummary& P = s.perception;
     const std::string in2 = in + "  ";
