@@ -61,6 +61,7 @@ struct Options {
   std::vector<std::string> clip_args;
   std::string partner_arg;  // issue 14: the partner's clip, same take and frame as --clip
   act::viewpoint::GroupViewMethod group_view = act::viewpoint::GroupViewMethod::visible_spread;
+  act::viewpoint::GroupViewParams<double> group{};  // its method, camera and viewpoint are set from the other options
   std::string clips_dir;
   std::vector<std::string> sets;
   std::vector<std::string> systems{"act", "activetrack"};
@@ -239,12 +240,15 @@ double spread(const act::SkeletonFrame<double>& f, const Eigen::Vector3d& c, dou
 // The pair's metrics (issue 14): the group's best view of the true poses (the group view's
 // descriptor, no history, no cost of moving) and the mutual occlusion (body_model.hpp).
 act::viewpoint::GroupViewMethod g_group_method = act::viewpoint::GroupViewMethod::visible_spread;
+act::viewpoint::GroupViewParams<double> g_group_params;
 bool group_best_view(const act::SkeletonFrame<double>& a, const act::SkeletonFrame<double>& b, Eigen::Vector3d& centre,
                      Eigen::Vector3d& direction) {
-  act::viewpoint::GroupViewParams<double> gp;
+  act::viewpoint::GroupViewParams<double> gp = g_group_params;
   gp.method = g_group_method;
   gp.camera = g_camera;
   gp.move_weight = 0;
+  gp.max_turn = act::frames::pi<double>();
+  gp.max_step = act::frames::pi<double>();
   act::viewpoint::GroupViewSelector<double, 2> sel(gp);
   act::viewpoint::GroupPoses<double, 2> P;
   P.pose = {&a, &b};
@@ -324,6 +328,7 @@ ClipResult run_system(const std::string& sys, const act::sim::ClipReplay& clip, 
   if (sys == "act-target" || sys == "act-group") {  // the partner known (checked: --partner given, polynomial refiner)
     act::sim::GroupActSystem::Core::Params gp;
     gp.loop = act_params(o);
+    gp.view = o.group;
     gp.view.method = o.group_view;
     gp.view.camera = sp.camera;
     gp.mode = sys == "act-group" ? act::cinematographer::GroupMode::group : act::cinematographer::GroupMode::target;
@@ -454,6 +459,16 @@ int main(int argc, char** argv) {
              "With --partner: the group's view: spread (the visible projected area of both bodies, sampled) or pca (Eq. 5 on "
              "the union of the joints); act-group flies it and the metric angle_to_group_view uses it.")
       ->group(g_in);
+  app.add_option("--group-occlusion-weight", o.group.occlusion_weight, "With --partner, spread view: w in J = sum_i A_i (1 - w O_i).")
+      ->check(finite_range(0, 100))->capture_default_str()->group(g_in);
+  app.add_option("--group-move-weight", o.group.move_weight, "With --partner, spread view: cost of moving, J (1 - m angle / pi).")
+      ->check(finite_range(0, 0.99))->capture_default_str()->group(g_in);
+  app.add_option("--group-switch", o.group.switch_ratio, "With --partner, spread view: the gate, J(best) / J(held) below this keeps the held view.")
+      ->check(finite_range(1, 100))->capture_default_str()->group(g_in);
+  app.add_option("--group-max-step", o.group.max_step, "With --partner: the group view turns at most this far (rad) from the camera's direction per frame.")
+      ->check(finite_range(0.01, 3.1416))->capture_default_str()->group(g_in);
+  app.add_option("--group-margin", o.group.frame_margin, "With --partner: fraction of the half-width kept free around the group when sizing the radius.")
+      ->check(finite_range(0, 0.9))->capture_default_str()->group(g_in);
   app.add_option("--clips", o.clips_dir, "Every .amc and .bvh file in this directory (batch).")->check(CLI::ExistingDirectory)->group(g_in);
   app.add_option("--set", o.sets, "A named clip set: 'slow' (walks, 135_06, 120_09/11, zombie) or 'fast' (dances, runs) from "
                                   "$ACT_MOCAP_DIR, or 'synthetic' (the built-in walker and dancer, the default without a clip). "
@@ -643,6 +658,7 @@ int main(int argc, char** argv) {
         throw UsageError("--partner: act-target and act-group use the polynomial refiner (--refiner polynomial)");
     }
     g_group_method = o.group_view;
+    g_group_params = o.group;
     check_combinations(o);
     if (!o.model.empty()) {  // load the network once now: a bad file is a usage error, before anything is written
       try {

@@ -46,6 +46,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 
 #include <array>
 #include <cmath>
@@ -74,8 +75,10 @@ struct GroupViewParams {
   Scalar max_radius = Scalar(15);          ///< m, cap of the grown radius (>= viewpoint.r0)
   int yaw_samples = 36;                    ///< visible_spread: azimuths over 360 deg, [4, 360]
   int elevation_samples = 5;               ///< visible_spread: elevations over the pitch band, [1, 30]
-  Scalar occlusion_weight = Scalar(1);     ///< w in J = sum A_i (1 - w O_i), >= 0 (1: only what is seen counts)
-  Scalar move_weight = Scalar(0.2);        ///< J (1 - m angle/pi) from the current camera direction, [0, 1)
+  Scalar occlusion_weight = Scalar(4);     ///< w in J = sum A_i (1 - w O_i), >= 0 (1: only what is seen counts; docs/viewpoint.md)
+  Scalar move_weight = Scalar(0.3);        ///< J (1 - m angle/pi) from the camera's direction, [0, 1)
+  Scalar max_turn = deg(Scalar(90));       ///< candidates at most this far (rad) from the camera's direction, (0, pi]
+  Scalar max_step = deg(Scalar(25));       ///< the viewpoint turns at most this far (rad) from the camera's direction per update, (0, pi]
   Scalar switch_ratio = Scalar(1.15);      ///< visible_spread gate: J(best) / J(held) below this keeps the held view, >= 1
 
   void validate() const {
@@ -89,6 +92,8 @@ struct GroupViewParams {
     if (elevation_samples < 1 || elevation_samples > 30) throw InvalidParameter("elevation_samples", "must be in [1, 30]");
     if (!(occlusion_weight >= 0) || !std::isfinite(occlusion_weight)) throw InvalidParameter("occlusion_weight", "must be finite and >= 0");
     if (!(move_weight >= 0 && move_weight < 1)) throw InvalidParameter("move_weight", "must be in [0, 1)");
+    if (!(max_turn > 0 && max_turn <= frames::pi<Scalar>() + Scalar(1e-9))) throw InvalidParameter("max_turn", "must be in (0, pi]");
+    if (!(max_step > 0 && max_step <= frames::pi<Scalar>() + Scalar(1e-9))) throw InvalidParameter("max_step", "must be in (0, pi]");
     if (!(switch_ratio >= 1) || !std::isfinite(switch_ratio)) throw InvalidParameter("switch_ratio", "must be finite and >= 1");
   }
 };
@@ -104,6 +109,7 @@ struct GroupViewpoint {
   Scalar clear_radius = 0;       ///< least radius that keeps min_subject_distance from every centre (m)
   Scalar occlusion = 0;          ///< O of the chosen direction (orthographic), fraction of the joints hidden
   Scalar score = 0;              ///< J of the chosen direction (m^2); pca_union reports it too
+  bool stepped = false;          ///< the direction was limited to max_step from the camera's
 };
 
 /// The poses of a group: pointers to the caller's frames (nullptr or an empty pose: absent).
@@ -182,6 +188,7 @@ class GroupViewSelector {
                                                        : camera_ok     ? camera.position
                                                                        : Vec3::Zero();
     vp.subject_centre = centre;
+    centre_ = centre;
     const Vec3 from_camera = camera_ok ? Vec3(camera.position - centre) : Vec3::Zero();
     const Scalar fc = from_camera.norm();
     const Vec3 camera_dir = fc > Scalar(1e-9) ? Vec3(from_camera / fc) : Vec3::Zero();
@@ -230,6 +237,16 @@ class GroupViewSelector {
       } else {
         // Sampled: the allowed elevation band of the pitch limits (the height is applied below).
         const Scalar e_lo = -p_.viewpoint.max_pitch, e_hi = -p_.viewpoint.min_pitch;
+        // Candidates within max_turn of the camera's direction (the nearer_camera rule of the
+        // single view: a viewpoint across the group is reached only by a straight segment
+        // through the people, which the safety sphere rejects), the cost of moving counted
+        // from the camera too; the gate keeps the held side when the two side views of a
+        // couple seen along the line through both are nearly equal.
+        const Vec3 move_ref = side_ref;
+        const Scalar cos_turn = std::cos(p_.max_turn);
+        // Occlusion is judged from a camera at the Eq. 4 radius (perspective: at 3-5 m a
+        // body hides more of the other than in an orthographic view).
+        const Scalar eye_radius = g.speed_radius;
         Scalar best = -1;
         Vec3 best_d = side_ref;
         for (int a = 0; a < p_.yaw_samples; ++a) {
@@ -238,8 +255,9 @@ class GroupViewSelector {
             const Scalar el = p_.elevation_samples == 1 ? Scalar(0.5) * (e_lo + e_hi)
                                                         : e_lo + (e_hi - e_lo) * Scalar(e) / Scalar(p_.elevation_samples - 1);
             const Vec3 d = frames::direction_from_yaw_pitch(yaw, el);
+            if (d.dot(move_ref) < cos_turn - Scalar(1e-9)) continue;
             Scalar occ = 0;
-            const Scalar J = score(poses, use, n, d, occ) * move_factor(d, side_ref);
+            const Scalar J = score(poses, use, n, d, occ, eye_radius) * move_factor(d, move_ref);
             if (J > best) {
               best = J;
               best_d = d;
@@ -247,7 +265,7 @@ class GroupViewSelector {
           }
         }
         Scalar occ_held = 0;
-        const Scalar held = score(poses, use, n, previous_dir, occ_held) * move_factor(previous_dir, side_ref);
+        const Scalar held = score(poses, use, n, previous_dir, occ_held, eye_radius) * move_factor(previous_dir, move_ref);
         vp.best_view = best_d;
         vp.epsilon = held > 0 ? std::min(best / held, p_.viewpoint.descriptor.epsilon_cap) : p_.viewpoint.descriptor.epsilon_cap;
         if (have_previous_ && vp.epsilon < p_.switch_ratio) skip = ViewpointStatus::gated_ambiguous;
@@ -259,6 +277,19 @@ class GroupViewSelector {
       if (off.norm() > Scalar(1e-6)) dir = off.normalized();
     }
     if (skip == ViewpointStatus::degenerate_pose || skip == ViewpointStatus::invalid_input) vp.best_view = dir;
+    // Turn toward the chosen direction at most max_step from the camera's direction: the
+    // viewpoint is then a point the drone reaches along an arc around the group, never one
+    // across it (whose straight segment would cross the people's spheres), and a segment
+    // of a few metres stays feasible from a flown state that is still accelerating.
+    if (camera_dir.squaredNorm() > 0 && p_.max_step < frames::pi<Scalar>()) {
+      const Scalar ang = std::atan2(camera_dir.cross(dir).norm(), camera_dir.dot(dir));
+      if (ang > p_.max_step) {
+        Vec3 axis = camera_dir.cross(dir);
+        if (axis.norm() < Scalar(1e-9)) axis = Vec3::UnitZ();  // opposite: turn about the vertical
+        dir = Eigen::AngleAxis<Scalar>(p_.max_step, axis.normalized()) * camera_dir;
+        g.stepped = true;
+      }
+    }
 
     // Radius and limits: the limits depend on the radius (height), the fit on the direction.
     bool pc = false, hc = false;
@@ -281,7 +312,7 @@ class GroupViewSelector {
                 : hc                        ? ViewpointStatus::clamped_height
                 : pc                        ? ViewpointStatus::clamped_pitch
                                             : ViewpointStatus::ok;
-    if (g.subjects > 0 && !non_finite) g.score = score(poses, use, n, d, g.occlusion);
+    if (g.subjects > 0 && !non_finite) g.score = score(poses, use, n, d, g.occlusion, r);
     if (!vp.position.allFinite() || !std::isfinite(g.score)) {
       g = last_;
       g.view.status = ViewpointStatus::invalid_input;
@@ -293,9 +324,12 @@ class GroupViewSelector {
     return g;
   }
 
-  /// J(d) = sum_i A_i(d) (1 - w O_i(d)) (m^2, orthographic along d) and the joint-weighted
-  /// occlusion O of the whole group, for the poses of the last update().
-  Scalar score(const Poses& poses, const std::array<bool, MaxSubjects>& use, int n, const Vec3& d, Scalar& occlusion) const noexcept {
+  /// J(d) = sum_i A_i(d) (1 - w O_i(d)) (m^2; A_i orthographic along d, O_i seen from the
+  /// camera at centre + eye_radius d) and the joint-weighted occlusion O of the whole group,
+  /// for the poses of the last update().
+  Scalar score(const Poses& poses, const std::array<bool, MaxSubjects>& use, int n, const Vec3& d, Scalar& occlusion,
+               Scalar eye_radius) const noexcept {
+    const Vec3 eye = centre_ + eye_radius * d;
     // Image axes of an orthographic camera looking along -d: u horizontal, v = d x u.
     Vec3 u = Vec3::UnitZ().cross(d);
     if (u.norm() < Scalar(1e-6)) u = Vec3::UnitX();
@@ -319,7 +353,7 @@ class GroupViewSelector {
         suv += a * b;
         ++k;
         for (int o = 0; o < n; ++o)
-          if (o != i && use[static_cast<std::size_t>(o)] && hidden_ortho(p, d, bodies_[static_cast<std::size_t>(o)])) {
+          if (o != i && use[static_cast<std::size_t>(o)] && hidden_by<Scalar>(eye, p, bodies_[static_cast<std::size_t>(o)])) {
             ++hidden;
             break;
           }
@@ -338,11 +372,6 @@ class GroupViewSelector {
   }
 
  private:
-  /// Orthographic occlusion: the sight line p -> p + 50 m d through a capsule of `body`.
-  static bool hidden_ortho(const Vec3& p, const Vec3& d, const BodyCapsules<Scalar>& body) noexcept {
-    return hidden_by<Scalar>(Vec3(p + Scalar(50) * d), p, body);
-  }
-
   Scalar move_factor(const Vec3& d, const Vec3& ref) const noexcept {
     if (!(ref.squaredNorm() > 0)) return 1;
     const Scalar ang = std::atan2(d.cross(ref).norm(), d.dot(ref));  // [0, pi]
@@ -388,6 +417,7 @@ class GroupViewSelector {
   GroupViewParams<Scalar> p_;
   std::array<SubjectSpeedEstimator<Scalar>, MaxSubjects> speed_;
   std::array<BodyCapsules<Scalar>, MaxSubjects> bodies_{};  ///< of the current update's poses
+  Vec3 centre_ = Vec3::Zero();                               ///< the current update's group centre
   GroupViewpoint<Scalar> last_{};
   bool have_previous_ = false;
 };
