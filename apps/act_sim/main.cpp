@@ -60,7 +60,7 @@ enum class Perception { perfect, stereo, rendered };
 struct Options {
   std::vector<std::string> clip_args;
   std::string partner_arg;  // issue 14: the partner's clip, same take and frame as --clip
-  act::viewpoint::GroupViewMethod group_view = act::viewpoint::GroupViewMethod::visible_spread;
+  act::viewpoint::GroupViewMethod group_view = act::viewpoint::GroupViewMethod::pca_union;
   act::viewpoint::GroupViewParams<double> group{};  // its method, camera and viewpoint are set from the other options
   std::string clips_dir;
   std::vector<std::string> sets;
@@ -237,14 +237,14 @@ double spread(const act::SkeletonFrame<double>& f, const Eigen::Vector3d& c, dou
   return act::viewpoint::projected_spread(f, act::CameraPose<double>{c, yaw, pitch}, g_camera).image_fraction;
 }
 
-// The pair's metrics (issue 14): the group's best view of the true poses (the group view's
-// descriptor, no history, no cost of moving) and the mutual occlusion (body_model.hpp).
-act::viewpoint::GroupViewMethod g_group_method = act::viewpoint::GroupViewMethod::visible_spread;
+// The pair's metrics (issue 14): the group's best view of the true poses (Eq. 5 on the union
+// of both people's joints, whichever view act-group flies: one reference for every system)
+// and the mutual occlusion (body_model.hpp).
 act::viewpoint::GroupViewParams<double> g_group_params;
 bool group_best_view(const act::SkeletonFrame<double>& a, const act::SkeletonFrame<double>& b, Eigen::Vector3d& centre,
                      Eigen::Vector3d& direction) {
   act::viewpoint::GroupViewParams<double> gp = g_group_params;
-  gp.method = g_group_method;
+  gp.method = act::viewpoint::GroupViewMethod::pca_union;
   gp.camera = g_camera;
   gp.move_weight = 0;
   gp.max_turn = act::frames::pi<double>();
@@ -456,8 +456,8 @@ int main(int argc, char** argv) {
       ->check(act::apps::clip_exists())->group(g_in);
   add_choice(app, "--group-view", o.group_view,
              {{"spread", act::viewpoint::GroupViewMethod::visible_spread}, {"pca", act::viewpoint::GroupViewMethod::pca_union}},
-             "With --partner: the group's view: spread (the visible projected area of both bodies, sampled) or pca (Eq. 5 on "
-             "the union of the joints); act-group flies it and the metric angle_to_group_view uses it.")
+             "With --partner: the view act-group flies: pca (Eq. 5 on the union of the joints) or spread (the visible "
+             "projected area of both bodies, sampled); the metric angle_to_group_view is always against pca's view of the truth.")
       ->group(g_in);
   app.add_option("--group-occlusion-weight", o.group.occlusion_weight, "With --partner, spread view: w in J = sum_i A_i (1 - w O_i).")
       ->check(finite_range(0, 100))->capture_default_str()->group(g_in);
@@ -657,7 +657,6 @@ int main(int argc, char** argv) {
                                            std::find(systems.begin(), systems.end(), "act-group") != systems.end()))
         throw UsageError("--partner: act-target and act-group use the polynomial refiner (--refiner polynomial)");
     }
-    g_group_method = o.group_view;
     g_group_params = o.group;
     check_combinations(o);
     if (!o.model.empty()) {  // load the network once now: a bad file is a usage error, before anything is written
@@ -870,7 +869,7 @@ int main(int argc, char** argv) {
     }
     if (with_partner) {
       std::printf("\nThe pair (%s with partner %s): both = every joint of both in frame; occlusion = mean fraction of both "
-                  "bodies' joints hidden by the other (capsules per bone); group30 = within 30 deg of the group's best view (%s)\n",
+                  "bodies' joints hidden by the other (capsules per bone); group30 = within 30 deg of the group's best view (PCA of the union); act-group flies %s\n",
                   sources.front().second.name.c_str(), o.partner_arg.c_str(), std::string(act::viewpoint::to_string(o.group_view)).c_str());
       std::printf("%-12s %-12s %7s %9s %9s %8s %9s %9s %9s %9s\n", "clip", "system", "both%", "occl_mean", "occl_frm%", "group30",
                   "min_d_sub", "min_d_par", "frm<r_sub", "frm<r_par");

@@ -12,14 +12,15 @@
 //  (c) do not jump between nearly equal views (Eq. 6's idea), and stay within the pitch and
 //      height limits (limits.hpp).
 // Two descriptors:
-//  * GroupViewMethod::pca_union: Eq. 5 on the union of the joints. Its covariance is the
+//  * GroupViewMethod::pca_union (default: the lower occlusion of the two on the salsa couple,
+//    docs/results.md): Eq. 5 on the union of the joints. Its covariance is the
 //    mean within-subject covariance plus the between-subject term sum_i w_i (c_i - c)(c_i - c)^T,
 //    which adds variance along the line joining the subjects; e3 is therefore perpendicular
 //    to that line whenever the separation dominates: the side view of a couple, in which
 //    nobody hides anybody. When the two are close (a salsa couple in closed position,
 //    ~0.3 m apart) the within term dominates and e3 may look along the line through both:
 //    one hides the other. Eq. 6's gate on the union's lambda2 / lambda3 is kept as is.
-//  * GroupViewMethod::visible_spread (default): maximise J(d) = sum_i A_i(d) (1 - w O_i(d))
+//  * GroupViewMethod::visible_spread: maximise J(d) = sum_i A_i(d) (1 - w O_i(d))
 //    (the projected area that is actually visible; w = occlusion_weight) over directions
 //    sampled on the allowed elevation band (yaw_samples x elevation_samples), with a small
 //    cost for flying far around (move_weight: J (1 - move_weight angle / pi) from the
@@ -56,8 +57,8 @@
 namespace act::viewpoint {
 
 enum class GroupViewMethod : std::uint8_t {
-  pca_union,       ///< Eq. 5 on the union of the joints, Eq. 6 gate on its eigenvalues
-  visible_spread,  ///< sampled: visible projected area of every body, ratio gate (default)
+  pca_union,       ///< Eq. 5 on the union of the joints, Eq. 6 gate on its eigenvalues (default)
+  visible_spread,  ///< sampled: visible projected area of every body, ratio gate
 };
 
 constexpr std::string_view to_string(GroupViewMethod m) noexcept {
@@ -66,7 +67,7 @@ constexpr std::string_view to_string(GroupViewMethod m) noexcept {
 
 template <typename Scalar = double>
 struct GroupViewParams {
-  GroupViewMethod method = GroupViewMethod::visible_spread;
+  GroupViewMethod method = GroupViewMethod::pca_union;  ///< measured best on the salsa couple (docs/viewpoint.md)
   /// Eq. 4 (r0, k), Eq. 6 threshold (pca_union), pitch and height limits, hold mode, speed.
   ViewpointParams<Scalar> viewpoint{};
   PinholeCamera<Scalar> camera{};          ///< the filming camera (its field of view sizes the radius)
@@ -78,7 +79,7 @@ struct GroupViewParams {
   Scalar occlusion_weight = Scalar(4);     ///< w in J = sum A_i (1 - w O_i), >= 0 (1: only what is seen counts; docs/viewpoint.md)
   Scalar move_weight = Scalar(0.3);        ///< J (1 - m angle/pi) from the camera's direction, [0, 1)
   Scalar max_turn = deg(Scalar(90));       ///< candidates at most this far (rad) from the camera's direction, (0, pi]
-  Scalar max_step = deg(Scalar(25));       ///< the viewpoint turns at most this far (rad) from the camera's direction per update, (0, pi]
+  Scalar max_step = deg(Scalar(15));       ///< the viewpoint turns at most this far (rad) from the camera's direction per update, (0, pi]
   Scalar switch_ratio = Scalar(1.15);      ///< visible_spread gate: J(best) / J(held) below this keeps the held view, >= 1
 
   void validate() const {
