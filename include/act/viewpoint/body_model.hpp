@@ -78,7 +78,7 @@ struct BodyCapsules {
 
   void set(const SkeletonFrame<Scalar>& pose) noexcept {
     count = 0;
-    Vec3 nk;
+    Vec3 nk = Vec3::Zero();
     const bool have_neck = neck(pose, nk) && nk.allFinite();
     auto joint = [&](int j, Vec3& out) {
       if (j == kNeckIndex) {
