@@ -13,6 +13,7 @@
 // counters. Run pinned: taskset -c 1 build/bench/cinematographer/bench_cinematographer
 #include <act/mocap/load.hpp>
 #include <act/mocap/resample.hpp>
+#include <act/cinematographer/group.hpp>
 #include <act/sim/systems.hpp>
 #include <act/viewpoint/metrics.hpp>
 
@@ -23,6 +24,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
+#include <string>
 #include <vector>
 
 namespace {
@@ -56,6 +59,11 @@ const act::SkeletonSequence<double>& clip() {
 const act::SkeletonSequence<double>& runner_clip() {
   static const act::SkeletonSequence<double> s = load_or_constructed("35_17.amc");
   return s;
+}
+
+std::map<std::string, double>& medians() {  // benchmark name -> median ns, for the ratios printed at the end
+  static std::map<std::string, double> m;
+  return m;
 }
 
 void report(benchmark::State& st, std::vector<double>& ns) {
@@ -197,6 +205,114 @@ void BM_SimulateClip(benchmark::State& st) {
 }
 BENCHMARK(BM_SimulateClip)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
+// Issue 14: the salsa couple (60_01 lead + 61_01 follow, same take) at 25 Hz. One update of
+// the single-subject loop on the lead (the partner unknown), of the group loop filming both
+// (two refiners, the group view, two spheres) and of the group loop aimed at the lead with
+// the partner an obstacle; the ratios to the single update are printed at the end (same run).
+// Without ACT_MOCAP_DIR the constructed walk and a copy 1 m beside it.
+struct Pair {
+  act::SkeletonSequence<double> a, b;
+};
+const Pair& salsa() {
+  static const Pair p = [] {
+    Pair q;
+    q.a = load_or_constructed("60_01.amc");
+    q.b = load_or_constructed("61_01.amc");
+    if (q.b.size() < q.a.size() || !std::getenv("ACT_MOCAP_DIR")) {
+      q.b = q.a;
+      for (auto& f : q.b.frames)
+        for (int j = 0; j < act::kJointCount; ++j) f.positions(1, j) += 1.0;
+    }
+    return q;
+  }();
+  return p;
+}
+
+template <typename Step, typename Restart>
+void drive_pair(benchmark::State& st, const char* key, Step&& step, Restart&& restart) {
+  const Pair& c = salsa();
+  std::vector<double> ns;
+  ns.reserve(1 << 20);
+  std::size_t k = 0;
+  double t_offset = 0;
+  for (auto _ : st) {
+    if (k == c.a.size()) {
+      st.PauseTiming();
+      restart();
+      st.ResumeTiming();
+      k = 0;
+      t_offset += c.a.duration() + 1.0 / 25.0;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    step(t_offset + c.a.times[k], k);
+    const auto t1 = std::chrono::steady_clock::now();
+    ns.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count());
+    ++k;
+  }
+  report(st, ns);
+  medians()[key] = st.counters["median_ns"];
+}
+
+void BM_SalsaSingle(benchmark::State& st) {
+  act::cinematographer::Cinematographer<double> cine;
+  act::cinematographer::CinematographerOutput<double> out;
+  auto drone = start_state(salsa().a);
+  drive_pair(
+      st, "single",
+      [&](double t, std::size_t k) {
+        cine.update(t, salsa().a.frames[k], drone, out);
+        benchmark::DoNotOptimize(out.gimbal_pitch);
+        if (out.has_segment()) drone = out.segment.state(1.0 / 25.0);
+      },
+      [&] {
+        cine.reset();
+        drone = start_state(salsa().a);
+      });
+}
+void group_update(benchmark::State& st, act::cinematographer::GroupMode mode) {
+  using G = act::cinematographer::GroupCinematographer<double, 4>;
+  G::Params p;
+  p.mode = mode;
+  G cine(p);
+  G::Input in;
+  in.count = 2;
+  G::Output out;
+  auto drone = start_state(salsa().a);
+  drive_pair(
+      st, mode == act::cinematographer::GroupMode::group ? "group" : "target",
+      [&](double t, std::size_t k) {
+        in.measured[0] = salsa().a.frames[k];
+        in.measured[1] = salsa().b.frames[k];
+        cine.update(t, in, drone, out);
+        benchmark::DoNotOptimize(out.loop.gimbal_pitch);
+        if (out.has_segment()) drone = out.loop.segment.state(1.0 / 25.0);
+      },
+      [&] {
+        cine.reset();
+        drone = start_state(salsa().a);
+      });
+}
+void BM_SalsaGroup(benchmark::State& st) { group_update(st, act::cinematographer::GroupMode::group); }
+void BM_SalsaTarget(benchmark::State& st) { group_update(st, act::cinematographer::GroupMode::target); }
+BENCHMARK(BM_SalsaSingle)->MinTime(1.0);
+BENCHMARK(BM_SalsaGroup)->MinTime(1.0);
+BENCHMARK(BM_SalsaTarget)->MinTime(1.0);
+
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  const auto& m = medians();
+  const auto single = m.find("single");
+  if (single != m.end())
+    for (const char* n : {"group", "target"}) {
+      const auto it = m.find(n);
+      if (it != m.end())
+        std::printf("salsa, median per update: two subjects (%s mode) / one subject = %.2f (%.0f ns / %.0f ns)\n", n,
+                    it->second / single->second, it->second, single->second);
+    }
+  return 0;
+}
