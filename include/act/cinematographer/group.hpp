@@ -7,9 +7,11 @@
 //                 (act/viewpoint/group_view.hpp); GroupMode::target, the paper's view of one
 //                 subject (ViewpointSelector), every other known person only an obstacle;
 //   4. re-plan    one min-snap segment, certified against the 2 m sphere of every known
-//                 subject (group_safety.hpp), with the retreat and the planner's fallback of
-//                 the single loop;
-//   5. look-ahead over every subject (group_safety.hpp).
+//                 subject (planning::ReplanInput::others: the one nearest the drone as the
+//                 planner's `subject`, the rest as `others`), with the retreat and the
+//                 planner's fallback of the single loop;
+//   5. look-ahead over every subject (planning::SafetyGuard's slots: slot 0 the filmed
+//                 subject in target mode, the others after it; an escape clears them all).
 // The gimbal centres the group's centre (group mode) or the target (target mode).
 // A subject that disappears (its refiner runs out of model after max_gap) stops counting:
 // the group view films those left; in target mode a lost target answers no_subject (keep
@@ -21,7 +23,8 @@
 #pragma once
 
 #include <act/cinematographer/cinematographer.hpp>
-#include <act/cinematographer/group_safety.hpp>
+#include <act/cinematographer/look_ahead.hpp>
+#include <act/planning/subjects.hpp>
 #include <act/viewpoint/group_view.hpp>
 
 #include <array>
@@ -74,7 +77,6 @@ struct GroupOutput {
   int subjects = 0;                             ///< known subjects this frame
   int primary = -1;                             ///< the subject the planner's own certificate used (nearest the drone)
   int failed_subject = -1;                      ///< the subject whose sphere rejected the last segment tried (-1: none)
-  int worst_subject = -1;                       ///< the look-ahead's closest subject (-1: none guarded)
   bool has_segment() const noexcept { return loop.has_segment(); }
 };
 
@@ -89,6 +91,7 @@ class GroupCinematographer {
   using Input = GroupInput<Scalar, MaxSubjects>;
   using Output = GroupOutput<Scalar, MaxSubjects>;
   static constexpr int kMaxSubjects = MaxSubjects;
+  static_assert(MaxSubjects >= 1 && MaxSubjects <= planning::kMaxSubjects, "the planner keeps apart from at most planning::kMaxSubjects");
 
   explicit GroupCinematographer(const Params& p = {}, const RefinerParams& refiner = {})
       : p_((p.validate(MaxSubjects), p)),
@@ -97,8 +100,8 @@ class GroupCinematographer {
         group_selector_(group_view_params(p)),
         planner_(without_fallback(p.loop.planning)),
         fallback_planner_(p.loop.planning),
-        safety_(p.loop.escape, p.loop.planning.limits, p.loop.planning.safety_radius,
-                p.loop.viewpoint.ground_z + p.loop.viewpoint.min_height, p.loop.planning.certify_depth) {}
+        guard_(p.loop.escape, p.loop.planning.limits, p.loop.planning.safety_radius,
+               p.loop.viewpoint.ground_z + p.loop.viewpoint.min_height, p.loop.planning.certify_depth) {}
 
   const Params& params() const noexcept { return p_; }
   const Refiner& refiner(int i) const noexcept { return refiners_[static_cast<std::size_t>(i)]; }
@@ -111,6 +114,7 @@ class GroupCinematographer {
     p_.target = target;
     selector_.reset();
     group_selector_.reset();
+    guard_.reset();  // the slots follow the filmed subject
   }
 
   void reset(Scalar gimbal_pitch = 0) noexcept {
@@ -118,7 +122,7 @@ class GroupCinematographer {
     for (auto& r : refiners_) r.reset();
     selector_.reset();
     group_selector_.reset();
-    safety_.reset();
+    guard_.reset();
     gimbal_ = gimbal_pitch;
     pan_ = std::numeric_limits<Scalar>::quiet_NaN();
   }
@@ -145,7 +149,7 @@ class GroupCinematographer {
     o.start_time = now;
     out.known.fill(false);
     out.subjects = 0;
-    out.primary = out.failed_subject = out.worst_subject = -1;
+    out.primary = out.failed_subject = -1;
     const int count = std::min(std::max(in.count, 0), MaxSubjects);
     if (!drone.all_finite()) {
       o.status = CinematographerStatus::invalid_drone_state;
@@ -167,10 +171,13 @@ class GroupCinematographer {
     }
     last_now_ = now;
     decide(t_capture, now, count, drone, out);
-    safety_.set_aim(p_.mode == GroupMode::group && out.subjects > 0 ? &aim_centre_ : nullptr);
-    safety_.look_ahead(p_.loop.escape_on_danger, count, guard_result_, now, Scalar(1) / p_.loop.camera_rate_hz, drone,
-                       CinematographerStatus::escape, p_.loop.gimbal_min_pitch, p_.loop.gimbal_max_pitch, gimbal_, pan_, o,
-                       out.worst_subject);
+    // 5. Look-ahead over every subject still remembered (the single loop's step).
+    const Scalar dt = Scalar(1) / p_.loop.camera_rate_hz;
+    look_ahead(p_.loop.escape_on_danger, guard_, guard_result_, now, dt, drone, CinematographerStatus::escape,
+               p_.loop.gimbal_min_pitch, p_.loop.gimbal_max_pitch, gimbal_, pan_, o);
+    // An escape re-aims at slot 0's prediction; filming the group, at the group instead.
+    if (o.status == CinematographerStatus::escape && p_.mode == GroupMode::group && out.subjects > 0)
+      aim(o.segment.position(dt), aim_centre_, o);
   }
 
   const planning::GuardResult<Scalar>& guard_result() const noexcept { return guard_result_; }
@@ -202,7 +209,7 @@ class GroupCinematographer {
         const Scalar s = v.norm();
         if (!(s <= p_.loop.max_subject_speed)) v = s > 0 && std::isfinite(s) ? Vec3(v * (p_.loop.max_subject_speed / s)) : Vec3::Zero();
       }
-      safety_.observe(i, t, c, v);
+      guard_.observe(slot(i), t, c, v);
       c += v * (now - t);
       out.known[k] = true;
       out.centre[k] = c;
@@ -262,9 +269,20 @@ class GroupCinematographer {
     in.target_position = o.viewpoint.position;
     in.target_yaw = target_yaw(o.viewpoint.yaw, drone.position, centre_next);
     in.subject = subjects_[static_cast<std::size_t>(primary)];
+    int other_index[MaxSubjects] = {};
+    for (int i = 0; i < count; ++i)
+      if (i != primary && out.known[static_cast<std::size_t>(i)]) {
+        other_index[in.others.size()] = i;
+        in.others.push(subjects_[static_cast<std::size_t>(i)]);
+      }
+    auto whose = [&](planning::PlanStatus s) {  // the subject whose sphere rejected a segment
+      if (s == planning::PlanStatus::enters_safety_sphere || s == planning::PlanStatus::start_inside_sphere)
+        out.failed_subject = plan_.violation_subject == 0 ? primary : other_index[std::max(0, plan_.violation_subject - 1)];
+      return s;
+    };
     o.replan_tried = true;
     o.target = in.target_position;
-    o.plan_status = checked(planner_.update(in, plan_), primary, count, out);
+    o.plan_status = whose(planner_.update(in, plan_));
     o.retries = plan_.retries;
     if (planning::has_segment(o.plan_status)) {
       o.segment = plan_.segment;
@@ -285,7 +303,7 @@ class GroupCinematographer {
         planning::ReplanInput<Scalar> back = in;
         back.target_position = centre_next + o.viewpoint.radius * dir;
         back.target_yaw = target_yaw(std::atan2(-dir.y(), -dir.x()), drone.position, centre_next);
-        o.retreat_status = checked(planner_.update(back, plan_), primary, count, out);
+        o.retreat_status = whose(planner_.update(back, plan_));
         if (planning::has_segment(o.retreat_status)) {
           o.target = back.target_position;
           o.retries = plan_.retries;
@@ -297,7 +315,7 @@ class GroupCinematographer {
       }
     }
     if (p_.loop.planning.fallback != planning::Fallback::none) {
-      const planning::PlanStatus fs = checked(fallback_planner_.update_fallback(in, primary_status, plan_), primary, count, out);
+      const planning::PlanStatus fs = whose(fallback_planner_.update_fallback(in, primary_status, plan_));
       if (planning::has_segment(fs)) {
         o.plan_status = fs;
         o.target = plan_.segment.position(plan_.segment.duration());
@@ -312,15 +330,12 @@ class GroupCinematographer {
     aim(drone.position + drone.velocity * dt, centre_next, o);
   }
 
-  /// A planner's answer, then the sphere of every other known subject (group_safety.hpp).
-  planning::PlanStatus checked(planning::PlanStatus s, int primary, int count, Output& out) noexcept {
-    if (!planning::has_segment(s)) return s;
-    int failed = -1;
-    if (!safety_.clear_of_others(plan_.segment, subjects_, out.known, count, primary, failed)) {
-      out.failed_subject = failed;
-      return planning::PlanStatus::enters_safety_sphere;
-    }
-    return s;
+  /// The guard's slot of subject i: the filmed subject (target mode) in slot 0, whose
+  /// prediction an escape re-aims at, the others after it in index order; filming the group,
+  /// slot i. Fixed while the mode is (set_mode resets the guard).
+  int slot(int i) const noexcept {
+    if (p_.mode != GroupMode::target) return i;
+    return i == p_.target ? 0 : i < p_.target ? i + 1 : i;
   }
 
   static planning::ReplanParams<Scalar> without_fallback(planning::ReplanParams<Scalar> p) noexcept {
@@ -359,7 +374,7 @@ class GroupCinematographer {
   viewpoint::GroupViewSelector<Scalar, MaxSubjects> group_selector_;
   planning::Replanner<Scalar> planner_;
   planning::Replanner<Scalar> fallback_planner_;
-  GroupSafety<Scalar, MaxSubjects> safety_;
+  planning::SafetyGuard<Scalar> guard_;
   planning::GuardResult<Scalar> guard_result_;
   planning::ReplanOutput<Scalar> plan_;
   Vec3 aim_centre_ = Vec3::Zero();
