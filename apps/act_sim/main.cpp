@@ -207,7 +207,9 @@ void check_combinations(const Options& o) {
       {"limb_outlier_probability", "--stereo-outliers"}, {"drop_probability", "--stereo-drop"},
       {"SimParams::substeps", "--substeps"}, {"InitialPose::distance_m", "--start-distance"},
       {"InitialPose::height_m", "--start-height"}, {"InitialPose::bearing_deg", "--start-bearing"},
-      {"SimParams::tracking", "--lag"}};
+      {"SimParams::tracking", "--lag"}, {"occlusion_weight", "--group-occlusion-weight"},
+      {"move_weight", "--group-move-weight"}, {"switch_ratio", "--group-switch"}, {"max_step", "--group-max-step"},
+      {"frame_margin", "--group-margin"}};
   try {
     const auto p = act_params(o);
     act::cinematographer::Cinematographer<double> check(p, refiner_params(o));
@@ -218,6 +220,13 @@ void check_combinations(const Options& o) {
     ap.validate();
     o.stereo.validate();
     rendered_params(o).validate();
+    if (!o.partner_arg.empty()) {
+      act::cinematographer::GroupCinematographerParams<double> gp;
+      gp.loop = p;
+      gp.view = o.group;
+      gp.view.method = o.group_view;
+      gp.validate(4);
+    }
   } catch (const act::InvalidParameter& e) {
     for (const auto& [field, option] : kOption)
       if (e.field() == field) throw UsageError(option + ": " + e.what());
@@ -466,7 +475,7 @@ int main(int argc, char** argv) {
   app.add_option("--group-switch", o.group.switch_ratio, "With --partner, spread view: the gate, J(best) / J(held) below this keeps the held view.")
       ->check(finite_range(1, 100))->capture_default_str()->group(g_in);
   app.add_option("--group-max-step", o.group.max_step, "With --partner: the group view turns at most this far (rad) from the camera's direction per frame.")
-      ->check(finite_range(0.01, 3.1416))->capture_default_str()->group(g_in);
+      ->check(finite_range(0.01, 3.14159))->capture_default_str()->group(g_in);
   app.add_option("--group-margin", o.group.frame_margin, "With --partner: fraction of the half-width kept free around the group when sizing the radius.")
       ->check(finite_range(0, 0.9))->capture_default_str()->group(g_in);
   app.add_option("--clips", o.clips_dir, "Every .amc and .bvh file in this directory (batch).")->check(CLI::ExistingDirectory)->group(g_in);
