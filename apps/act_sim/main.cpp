@@ -60,6 +60,7 @@ enum class Perception { perfect, stereo, rendered };
 struct Options {
   std::vector<std::string> clip_args;
   std::string partner_arg;  // issue 14: the partner's clip, same take and frame as --clip
+  std::vector<double> partner_offset{0, 0};  // m, W: a constructed pair (two clips side by side)
   act::viewpoint::GroupViewMethod group_view = act::viewpoint::GroupViewMethod::pca_union;
   act::viewpoint::GroupViewParams<double> group{};  // its method, camera and viewpoint are set from the other options
   std::string clips_dir;
@@ -463,6 +464,10 @@ int main(int argc, char** argv) {
                                             "every system is also scored on the pair (both in frame, mutual occlusion, the group's "
                                             "best view, distance to each), and the systems act-target / act-group know the partner.")
       ->check(act::apps::clip_exists())->group(g_in);
+  app.add_option("--partner-offset", o.partner_offset, "X,Y (m, world): moves the partner's clip by this much, for a pair "
+                                                     "constructed from two separate recordings (say so when reporting it); "
+                                                     "0,0 for a real take.")
+      ->delimiter(',')->expected(2)->check(finite_range(-100, 100, "m"))->capture_default_str()->group(g_in);
   add_choice(app, "--group-view", o.group_view,
              {{"spread", act::viewpoint::GroupViewMethod::visible_spread}, {"pca", act::viewpoint::GroupViewMethod::pca_union}},
              "With --partner: the view act-group flies: pca (Eq. 5 on the union of the joints) or spread (the visible "
@@ -773,6 +778,9 @@ int main(int argc, char** argv) {
       }
       seq.times.resize(n);
       seq.frames.resize(n);
+      const Eigen::Vector3d shift(o.partner_offset[0], o.partner_offset[1], 0);
+      for (auto& f : seq.frames)
+        for (int j = 0; j < act::kJointCount; ++j) f.positions.col(j) += shift;
       partner = std::make_unique<act::sim::ClipReplay>(std::move(seq));
       double pitch = 0;
       const act::sim::DroneState start = act::sim::initial_state(replays.front().frame(0), sp.initial, pitch);
