@@ -42,6 +42,13 @@ endif()
 # stand-in detector and the loop runs on (it "detects" nonsense: the plumbing is what is tested).
 # Its two 3 s runs are the determinism check (~100 s under ASan, where test_rendered_perception
 # already runs the same code): default stage only.
+if(ACT_BUILD_TESTS AND ACT_MOCAP_DIR)
+  # Issue 14: the salsa couple, every system, the pair's table and columns.
+  add_test(NAME act_sim_partner COMMAND act_sim --clip ${ACT_MOCAP_DIR}/60_01.amc --partner ${ACT_MOCAP_DIR}/61_01.amc
+           --duration 3 --no-plots --out ${CMAKE_CURRENT_BINARY_DIR}/partner)
+  set_tests_properties(act_sim_partner PROPERTIES LABELS "mocap;app" TIMEOUT 300
+    PASS_REGULAR_EXPRESSION "The pair \\(60_01 with partner [^\n]*61_01[^\n]*\n[^\n]*both%[^\n]*\n60_01 +act +[^\n]*\n60_01 +act-target[^\n]*\n60_01 +act-group[^\n]*\n60_01 +activetrack")
+endif()
 if(ACT_BUILD_TESTS)
   if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
     add_test(NAME act_sim_rendered

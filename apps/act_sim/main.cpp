@@ -766,8 +766,10 @@ int main(int argc, char** argv) {
 
     // 3b. The partner: the same take, in the same capture frame, at the same rate and length.
     std::unique_ptr<act::sim::ClipReplay> partner;
+    std::string partner_name;
     if (with_partner) {
       const auto src = act::apps::find_clip(o.partner_arg);
+      partner_name = src.name;
       auto seq = act::mocap::resample(act::apps::load(src), o.rate);
       const std::size_t n = replays.front().size();
       if (seq.size() < n) {
@@ -887,7 +889,7 @@ int main(int argc, char** argv) {
     if (with_partner) {
       std::printf("\nThe pair (%s with partner %s): both = every joint of both in frame; occlusion = mean fraction of both "
                   "bodies' joints hidden by the other (capsules per bone); group30 = within 30 deg of the group's best view (PCA of the union); act-group flies %s\n",
-                  sources.front().second.name.c_str(), o.partner_arg.c_str(), std::string(act::viewpoint::to_string(o.group_view)).c_str());
+                  sources.front().second.name.c_str(), partner_name.c_str(), std::string(act::viewpoint::to_string(o.group_view)).c_str());
       std::printf("%-12s %-12s %7s %9s %9s %8s %9s %9s %9s %9s\n", "clip", "system", "both%", "occl_mean", "occl_frm%", "group30",
                   "min_d_sub", "min_d_par", "frm<r_sub", "frm<r_par");
       for (const auto& s : summaries) {

@@ -101,6 +101,14 @@ set(cases
   "act_sim|--safety-radius|--safety-radius|-2"
   "act_sim|--yaw-timing|--yaw-timing|sometimes"
   "act_sim|--yaw-timing|--yaw-timing|own|--end|natural"
+  # act_sim with a partner (issue 14)
+  "act_sim|--systems act-group|--systems|act-group"
+  "act_sim|--partner|--clip|synthetic:walker|--clip|synthetic:dancer|--partner|synthetic:dancer"
+  "act_sim|--partner|--clip|synthetic:walker|--partner|synthetic:dancer|--perception|rendered"
+  "act_sim|--group-margin|--clip|synthetic:walker|--partner|synthetic:dancer|--group-margin|0.95"
+  "act_sim|--group-switch|--clip|synthetic:walker|--partner|synthetic:dancer|--group-switch|0.5"
+  "act_sim|--partner-offset|--clip|synthetic:walker|--partner|synthetic:dancer|--partner-offset|nan,0"
+  "act_sim|--group-view|--group-view|sideways"
   # act_mocap
   "*act_mocap|--clip|${NODIR}/x.bvh"
   "act_mocap|--clip|--clip|synthetic:"
