@@ -8,7 +8,9 @@
 //      det = lambda1 lambda2 lambda3 d^T C_i^-1 d (view_descriptor.hpp), so the area of its
 //      ellipse is A_i(d) = pi sqrt(det P_d C_i P_d) (P_d the projection onto the image plane);
 //  (b) no body hides another: a joint of i whose sight line passes through a capsule of j
-//      in front of it (body_model.hpp) is not seen. O_i(d) = hidden fraction of i's joints.
+//      in front of it (body_model.hpp) is not seen. O_i(d) = hidden fraction of i's joints,
+//      seen from a camera at the Eq. 4 radius along d (perspective: at 3-5 m a body hides
+//      more of another than an orthographic view says).
 //  (c) do not jump between nearly equal views (Eq. 6's idea), and stay within the pitch and
 //      height limits (limits.hpp).
 // Two descriptors:
@@ -18,16 +20,19 @@
 //    which adds variance along the line joining the subjects; e3 is therefore perpendicular
 //    to that line whenever the separation dominates: the side view of a couple, in which
 //    nobody hides anybody. When the two are close (a salsa couple in closed position,
-//    ~0.3 m apart) the within term dominates and e3 may look along the line through both:
+//    0.4 to 0.7 m apart) the within term dominates and e3 may look along the line through both:
 //    one hides the other. Eq. 6's gate on the union's lambda2 / lambda3 is kept as is.
 //  * GroupViewMethod::visible_spread: maximise J(d) = sum_i A_i(d) (1 - w O_i(d))
 //    (the projected area that is actually visible; w = occlusion_weight) over directions
 //    sampled on the allowed elevation band (yaw_samples x elevation_samples), with a small
 //    cost for flying far around (move_weight: J (1 - move_weight angle / pi) from the
-//    camera's current direction). The gate (Eq. 6's idea: do not jump between nearly equal
+//    camera's current direction), among the directions within max_turn (90 deg) of the
+//    camera's (as the single view's nearer_camera sign). The gate (Eq. 6's idea: do not jump between nearly equal
 //    views) becomes a ratio of the criterion: the best sample replaces the held direction
 //    only when J(best) >= switch_ratio J(held), both evaluated on this frame's poses;
 //    epsilon reports that ratio.
+// Reachability: the viewpoint turns at most max_step (15 deg) from the camera's direction per
+// update, so the drone flies an arc around the group instead of a chord through it.
 // Radius: the Eq. 4 radius of the fastest subject, grown so that every joint of the group
 // fits the filming camera's field of view with `frame_margin` of the half-width free at each
 // border (r >= d.q + |u.q| / tan(hfov/2 (1 - margin)) and the same vertically, q the joint's
@@ -108,7 +113,7 @@ struct GroupViewpoint {
   Scalar speed_radius = 0;       ///< Eq. 4 radius of the fastest subject (m)
   Scalar fit_radius = 0;         ///< least radius that frames every joint with the margin (m)
   Scalar clear_radius = 0;       ///< least radius that keeps min_subject_distance from every centre (m)
-  Scalar occlusion = 0;          ///< O of the chosen direction (orthographic), fraction of the joints hidden
+  Scalar occlusion = 0;          ///< predicted mutual occlusion from the viewpoint (body_model.hpp): fraction of the joints hidden
   Scalar score = 0;              ///< J of the chosen direction (m^2); pca_union reports it too
   bool stepped = false;          ///< the direction was limited to max_step from the camera's
 };
