@@ -78,6 +78,41 @@ int main() {
   R.render(P, down, {}, img);
   ACT_CHECK(img.at<cv::Vec3b>(2, 320)[0] < 200);
 
+  // Two people (render_pair, issue 14): the partner in its own colour beside the subject; the
+  // nearer one drawn last (over the farther one where they overlap); render() unchanged.
+  {
+    act::SkeletonFrame<double> partner = person();
+    for (int j = 0; j < 13; ++j) partner.positions(1, j) += 1.0;  // 1 m to +y: the image's right (camera looks -x)
+    R.render_pair(person(), partner, pose, {"ACT group", "", ""}, img);
+    auto partner_mask = [](const cv::Mat& im) {
+      cv::Mat pm;
+      cv::inRange(im, cv::Scalar(160, 20, 120), cv::Scalar(240, 100, 200), pm);  // partner limbs (200, 60, 160)
+      return pm;
+    };
+    const cv::Mat pm = partner_mask(img), sm = limb_mask(img);
+    ACT_CHECK(cv::countNonZero(pm) > 500 && cv::countNonZero(sm) > 500);
+    const cv::Rect pb = cv::boundingRect(pm), sb = cv::boundingRect(sm);
+    // The partner's centre 1 m right of the subject's at 4 m: 320 * 1 / 4 = 80 px, both whole.
+    ACT_CHECK(std::abs((pb.x + 0.5 * pb.width) - (sb.x + 0.5 * sb.width) - 80) < 5);
+    ACT_CHECK(pb.width == sb.width);
+    // One behind the other on the optical axis: where their limbs overlap the nearer one shows.
+    act::SkeletonFrame<double> behind = person();
+    for (int j = 0; j < 13; ++j) behind.positions(0, j) -= 1.5;  // 1.5 m farther from the camera
+    cv::Mat near_alone, far_alone;
+    R.render(person(), pose, {}, near_alone);
+    R.render(behind, pose, {}, far_alone);
+    const cv::Mat overlap = limb_mask(near_alone) & limb_mask(far_alone);
+    ACT_CHECK(cv::countNonZero(overlap) > 20);
+    R.render_pair(behind, person(), pose, {}, img);  // the partner is the nearer one: its colour on the overlap
+    const int partner_on_top = cv::countNonZero(partner_mask(img) & overlap), subject_on_top = cv::countNonZero(limb_mask(img) & overlap);
+    R.render_pair(person(), behind, pose, {}, img);  // the subject is the nearer one: red on the overlap
+    const int partner_on_top2 = cv::countNonZero(partner_mask(img) & overlap), subject_on_top2 = cv::countNonZero(limb_mask(img) & overlap);
+    std::printf("overlap %d px: partner nearer %d partner / %d subject; subject nearer %d / %d\n", cv::countNonZero(overlap),
+                partner_on_top, subject_on_top, partner_on_top2, subject_on_top2);
+    ACT_CHECK(partner_on_top > 4 * subject_on_top);
+    ACT_CHECK(subject_on_top2 > 4 * partner_on_top2);
+  }
+
   // Side by side and video.
   cv::Mat a(360, 640, CV_8UC3, cv::Scalar(0, 0, 255)), b(360, 640, CV_8UC3, cv::Scalar(255, 0, 0)), both;
   r::compose_side_by_side({a, b}, both, 4);
