@@ -77,6 +77,10 @@ struct Options {
   bool retreat = true;
   bool escape = true;
   act::cinematographer::Heading heading = act::cinematographer::Heading::paper;
+  act::cinematographer::PlanningMode planning_mode = act::cinematographer::PlanningMode::paper;
+  std::vector<std::string> ideas{"hysteresis"};  // ReachableParams' defaults
+  double window_tau = 1, carrot_distance = 1;
+  double arrival_horizon = 1, gate_release = 2.5;
   double escape_horizon = 2.0, escape_margin = 0.5;
   // Planning (Sec. IV.B)
   double vmax = 1.5, amax = 2.5, max_yaw_rate_deg = 1.5 / kDeg, stretch = 1.2, safety_radius = 2;
@@ -134,6 +138,19 @@ act::cinematographer::CinematographerParams<double> act_params(const Options& o)
   p.escape.horizon = o.escape_horizon;
   p.escape.margin = o.escape_margin;
   p.planning = plan_params(o);
+  p.planning_mode = o.planning_mode;
+  auto has = [&](const char* idea) { return std::find(o.ideas.begin(), o.ideas.end(), idea) != o.ideas.end(); };
+  p.reachable.arrival = has("arrival");
+  p.reachable.sign = has("sign");
+  p.reachable.hysteresis = has("hysteresis");
+  p.reachable.minimal_time = has("minimal-time");
+  p.reachable.elevation = has("elevation");
+  p.reachable.window = has("window");
+  p.reachable.window_tau = o.window_tau;
+  p.reachable.carrot = has("carrot");
+  p.reachable.carrot_distance = o.carrot_distance;
+  p.reachable.arrival_horizon = o.arrival_horizon;
+  p.reachable.gate_release = o.gate_release;
   // --heading face-subject: ACT's yaw to the subject's bearing on the yaw's own time (the
   // body-fixed stereo rig keeps facing the subject), whatever --yaw-timing says for Active Track.
   if (o.heading == act::cinematographer::Heading::face_subject) p.planning.yaw_timing = act::planning::YawTiming::own;
@@ -199,7 +216,8 @@ void check_combinations(const Options& o) {
       {"limb_outlier_probability", "--stereo-outliers"}, {"drop_probability", "--stereo-drop"},
       {"SimParams::substeps", "--substeps"}, {"InitialPose::distance_m", "--start-distance"},
       {"InitialPose::height_m", "--start-height"}, {"InitialPose::bearing_deg", "--start-bearing"},
-      {"SimParams::tracking", "--lag"}};
+      {"SimParams::tracking", "--lag"}, {"reachable.gate_release", "--gate-release"},
+      {"reachable.arrival_horizon", "--arrival-horizon"}};
   try {
     const auto p = act_params(o);
     act::cinematographer::Cinematographer<double> check(p, refiner_params(o));
@@ -506,6 +524,26 @@ int main(int argc, char** argv) {
              "ACT's body yaw: paper (to the viewpoint's yaw over the segment's time) or face-subject (to the subject's bearing "
              "over the yaw's own time: the body-fixed stereo rig keeps the subject in view).")
       ->group(g_vp);
+  add_choice(app, "--planning-mode", o.planning_mode,
+             {{"paper", act::cinematographer::PlanningMode::paper}, {"reachable", act::cinematographer::PlanningMode::reachable}},
+             "ACT's camera planning: paper (Sec. IV: the view of the pose one frame ahead, gate and side per frame, 1.2x "
+             "stretches) or reachable (act's: the view the drone can reach, act/cinematographer/planning_mode.hpp).")
+      ->group(g_vp);
+  app.add_option("--ideas", o.ideas, "With --planning-mode reachable: its ideas to use, comma-separated, from arrival, sign, "
+                                     "hysteresis, minimal-time, elevation, carrot, window ('none' for none; the default is "
+                                     "what measured a gain on both sets, docs/results.md).")
+      ->delimiter(',')->check(act::apps::one_of({"arrival", "sign", "hysteresis", "minimal-time", "elevation", "window", "carrot", "none"}))
+      ->capture_default_str()->group(g_vp);
+  app.add_option("--carrot-distance", o.carrot_distance, "Reachable mode (carrot): distance (m) along the way to the view "
+                                                         "that each segment goes (at least the braking distance).")
+      ->check(finite_range(0.05, 100, "m"))->capture_default_str()->group(g_vp);
+  app.add_option("--window-tau", o.window_tau, "Reachable mode (window): time constant of the best-view window (s).")
+      ->check(finite_range(0.01, 100, "s"))->capture_default_str()->group(g_vp);
+  app.add_option("--arrival-horizon", o.arrival_horizon, "Reachable mode (arrival): longest lead of the subject centre (s).")
+      ->check(finite_range(0.01, 10, "s"))->capture_default_str()->group(g_vp);
+  app.add_option("--gate-release", o.gate_release, "Reachable mode (hysteresis): epsilon above which a held view is released "
+                                                   "(>= --gate).")
+      ->check(finite_range(1, 1000))->capture_default_str()->group(g_vp);
   app.add_option("--escape-horizon", o.escape_horizon, "Look-ahead horizon of --escape (s).")
       ->check(finite_range(0.1, 10, "s"))->capture_default_str()->group(g_vp);
   app.add_option("--escape-margin", o.escape_margin, "Margin over r_s that --escape keeps (m).")

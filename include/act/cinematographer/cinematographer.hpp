@@ -43,6 +43,7 @@
 #include <act/core/skeleton.hpp>
 #include <act/cinematographer/gimbal.hpp>
 #include <act/cinematographer/look_ahead.hpp>
+#include <act/cinematographer/planning_mode.hpp>
 #include <act/planning/replanner.hpp>
 #include <act/planning/safety_guard.hpp>
 #include <act/refinement/polynomial_refiner.hpp>
@@ -91,6 +92,10 @@ struct CinematographerParams {
   Scalar gimbal_min_pitch = deg(Scalar(-90));  ///< rad, gimbal range (Zenmuse X3: -90 .. +30 deg)
   Scalar gimbal_max_pitch = deg(Scalar(30));
   int min_refined_joints = 3;           ///< fewer refined joints: no subject this frame
+  /// paper: Sec. IV as published; reachable: act's planning to the view the drone can reach
+  /// (planning_mode.hpp, its ideas switched by `reachable`).
+  PlanningMode planning_mode = PlanningMode::paper;
+  ReachableParams<Scalar> reachable{};
 
   void validate() const {
     validate_loop_params(camera_rate_hz, max_subject_speed, gimbal_min_pitch, gimbal_max_pitch);
@@ -103,6 +108,9 @@ struct CinematographerParams {
       throw InvalidParameter("viewpoint.min_pitch", "the viewpoint pitch range must lie within the gimbal's range");
     if (min_refined_joints < 1 || min_refined_joints > kJointCount)
       throw InvalidParameter("min_refined_joints", "must be in [1, 13]");
+    reachable.validate();
+    if (planning_mode == PlanningMode::reachable && !(reachable.gate_release >= viewpoint.epsilon_threshold))
+      throw InvalidParameter("reachable.gate_release", "must be >= viewpoint.epsilon_threshold (the gate's hysteresis)");
   }
 };
 
@@ -158,6 +166,8 @@ struct CinematographerOutput {
   /// s, absolute start of `segment`: the update's `now` (fly it with TimedPlan::replace(segment, start_time))
   Scalar start_time = 0;
   int retries = 0;                          ///< planner stretches (Sec. IV.B)
+  /// How `segment` was timed: the paper's stretches, or (reachable mode) the minimal T >= T0.
+  SegmentTiming timing = SegmentTiming::paper_stretch;
   /// Look-ahead (escape_on_danger): verdict, the predicted clearance (m) of the plan before
   /// any escape (+inf when not checked), and the escape search's status when one ran.
   planning::GuardVerdict guard = planning::GuardVerdict::no_subject;
@@ -191,7 +201,7 @@ class Cinematographer {
   explicit Cinematographer(const Params& p = {}, const RefinerParams& refiner = {})
       : p_((p.validate(), p)),
         refiner_(refiner),
-        selector_(p.viewpoint),
+        selector_(selector_params(p)),
         planner_(without_fallback(p.planning)),
         fallback_planner_(p.planning),
         guard_(p.escape, p.planning.limits, p.planning.safety_radius, p.viewpoint.ground_z + p.viewpoint.min_height,
@@ -207,6 +217,7 @@ class Cinematographer {
     last_now_ = -std::numeric_limits<Scalar>::infinity();
     refiner_.reset();
     selector_.reset();
+    reach_.reset();
     guard_.reset();
     gimbal_ = gimbal_pitch;
     pan_ = std::numeric_limits<Scalar>::quiet_NaN();
@@ -236,6 +247,7 @@ class Cinematographer {
     out.refine_code = refinement::RefineCode::ok;
     out.replan_tried = false;
     out.retries = 0;
+    out.timing = SegmentTiming::paper_stretch;
     out.guard = planning::GuardVerdict::no_subject;
     out.predicted_clearance = std::numeric_limits<Scalar>::infinity();
     out.escape_status = planning::EscapeStatus::invalid_input;
@@ -317,6 +329,8 @@ class Cinematographer {
 
     // 3. Viewpoint of the predicted pose, from the current camera.
     out.viewpoint = selector_.update(predicted_, now + dt, CameraPose<Scalar>{drone.position, drone.yaw});
+    const bool reach = p_.planning_mode == PlanningMode::reachable;
+    if (reach) reach_.shape(now, out.viewpoint, drone, p_.viewpoint, p_.reachable, p_.planning.limits.max_acceleration);
     out.view_status = out.viewpoint.status;
     const Vec3 centre_next = out.viewpoint.subject_centre;
     if (out.viewpoint.held && !p_.replan_held_views) {
@@ -333,9 +347,14 @@ class Cinematographer {
     in.subject.position = centre_now;
     in.subject.velocity = v;
     in.subject.acceleration.setZero();
+    // Reachable mode: the view around the centre predicted at the segment's arrival.
+    const Vec3 lead = reach ? ReachableView<Scalar>::lead(v, planner_.initial_duration(in), dt, p_.reachable) : Vec3::Zero();
+    if (reach)
+      in.target_position = ReachableView<Scalar>::carrot(lift(Vec3(in.target_position + lead)), drone,
+                                                         p_.planning.limits.max_acceleration, p_.reachable);
     out.replan_tried = true;
     out.target = in.target_position;
-    out.plan_status = planner_.update(in, plan_);
+    out.plan_status = reach ? ReachableView<Scalar>::plan(planner_, in, p_.reachable, plan_, out.timing) : planner_.update(in, plan_);
     out.retries = plan_.retries;
     if (planning::has_segment(out.plan_status)) {
       out.segment = plan_.segment;
@@ -353,12 +372,18 @@ class Cinematographer {
       if (off.norm() > Scalar(1e-6)) {
         bool pc = false, hc = false;
         const Scalar az = std::atan2(off.y(), off.x());
-        const Vec3 dir = viewpoint::detail::limit_direction<Scalar>(Vec3(off.normalized()), centre_next,
-                                                                    out.viewpoint.radius, az, p_.viewpoint, pc, hc);
+        const Vec3 dir = reach ? ReachableView<Scalar>::retreat_direction(off, out.viewpoint.direction, centre_next,
+                                                                          out.viewpoint.radius, p_.viewpoint, p_.reachable)
+                               : viewpoint::detail::limit_direction<Scalar>(Vec3(off.normalized()), centre_next,
+                                                                            out.viewpoint.radius, az, p_.viewpoint, pc, hc);
         planning::ReplanInput<Scalar> back = in;
         back.target_position = centre_next + out.viewpoint.radius * dir;
+        if (reach)
+          back.target_position = ReachableView<Scalar>::carrot(lift(Vec3(back.target_position + lead)), drone,
+                                                               p_.planning.limits.max_acceleration, p_.reachable);
         back.target_yaw = target_yaw(std::atan2(-dir.y(), -dir.x()), drone.position, centre_next);
-        out.retreat_status = planner_.update(back, plan_);
+        out.retreat_status = reach ? ReachableView<Scalar>::plan(planner_, back, p_.reachable, plan_, out.timing)
+                                   : planner_.update(back, plan_);
         if (planning::has_segment(out.retreat_status)) {
           out.target = back.target_position;
           out.retries = plan_.retries;
@@ -388,6 +413,20 @@ class Cinematographer {
     aim_gimbal(drone.position + drone.velocity * dt, centre_next, out);
   }
 
+  /// The selector's parameters: the paper's, or with the Eq. 6 gate left to the reachable
+  /// mode's hysteresis (ReachableView::shape applies it).
+  static viewpoint::ViewpointParams<Scalar> selector_params(const Params& p) noexcept {
+    viewpoint::ViewpointParams<Scalar> v = p.viewpoint;
+    if (p.planning_mode == PlanningMode::reachable && p.reachable.hysteresis) v.epsilon_threshold = 1;
+    return v;
+  }
+
+  /// A led target kept at the viewpoint's minimum height (the lead may point down).
+  Vec3 lift(Vec3 x) const noexcept {
+    x.z() = std::max(x.z(), p_.viewpoint.ground_z + p_.viewpoint.min_height);
+    return x;
+  }
+
   static planning::ReplanParams<Scalar> without_fallback(planning::ReplanParams<Scalar> p) noexcept {
     p.fallback = planning::Fallback::none;
     return p;
@@ -410,7 +449,8 @@ class Cinematographer {
   Params p_;
   Scalar last_now_ = -std::numeric_limits<Scalar>::infinity();  ///< `now` of the last accepted frame
   Refiner refiner_;
-  viewpoint::ViewpointSelector<Scalar> selector_;
+  viewpoint::ViewpointSelector<Scalar> selector_;  ///< its gate off in the reachable mode with hysteresis
+  ReachableView<Scalar> reach_;                    ///< the reachable mode's state (planning_mode.hpp)
   planning::Replanner<Scalar> planner_;           ///< the user's planning parameters without the fallback
   planning::Replanner<Scalar> fallback_planner_;  ///< with it: tried after the retreat
   planning::SafetyGuard<Scalar> guard_;           ///< look-ahead and escape (escape_on_danger)

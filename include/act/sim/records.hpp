@@ -38,6 +38,11 @@ struct FrameRecord {
   StatusCode status;                     ///< what the system decided at t and why (to_string for the text)
   int retries = 0;                       ///< time stretches the planner needed (Sec. IV.B)
   Eigen::Vector3d target = Eigen::Vector3d::Constant(kNaN);  ///< the viewpoint aimed at (NaN: none)
+  /// Fig. 11 angle the camera would have at `target` (line from the true centre, against the true best-view
+  /// axis of this frame): how good the view aimed at is, apart from reaching it. NaN: no target or no axis.
+  double target_angle_deg = kNaN;
+  /// deg, angle between the optical axis and the line to the true subject centre (framing: 0 = centred)
+  double centring_deg = kNaN;
 };
 
 /// One sample of the flown path, taken `substeps` times per frame interval.
@@ -80,6 +85,7 @@ struct ClipSummary {
   double median_angle_deg = kNaN;
   double fraction_in_frame = kNaN;
   double mean_projected_spread = kNaN;
+  double mean_centring_deg = kNaN;    ///< mean of FrameRecord::centring_deg
   double min_distance_m = kNaN;       ///< over every path sample (continuous-time check)
   double min_nearest_joint_m = kNaN;  ///< over every path sample
   double max_speed = 0, max_acceleration = 0, max_jerk = 0, rms_jerk = 0;

@@ -175,7 +175,8 @@ ClipResult simulate(const ClipReplay& clip, System& system, PerceptionModel& per
   frame_err.reserve(clip.size());
   PerceptionSummary& PS = S.perception;
   if (p.stereo_joints_in_view != nullptr) PS.frames_out_of_stereo_view = PS.frames_partly_out_of_stereo_view = 0;
-  double sum_spread = 0, sum_jerk2 = 0;
+  double sum_spread = 0, sum_jerk2 = 0, sum_centring = 0;
+  long n_centring = 0;
   long n_spread = 0, n_in_frame = 0, n_jerk = 0;
   const double vlim = system.limits().max_speed * (1 + p.limit_tolerance),
                alim = system.limits().max_acceleration * (1 + p.limit_tolerance);
@@ -224,9 +225,18 @@ ClipResult simulate(const ClipReplay& clip, System& system, PerceptionModel& per
     fr.yaw = state.yaw;
     fr.gimbal_pitch = gimbal;
     fr.camera_yaw = p.gimbal_pan ? pan : state.yaw;
-    Eigen::Vector3d c;
+    Eigen::Vector3d c, true_axis = Eigen::Vector3d::Constant(kNaN);
     if (centroid(truth, c)) {
       fr.subject_centre = c;
+      {
+        const Eigen::Vector3d to = c - state.position;
+        const Eigen::Vector3d optical = CameraPose<double>{state.position, fr.camera_yaw, gimbal}.rotation().col(2);
+        if (to.norm() > 0) {
+          fr.centring_deg = std::acos(std::clamp(optical.dot(to) / to.norm(), -1.0, 1.0)) * 180.0 / frames::pi<double>();
+          sum_centring += fr.centring_deg;
+          ++n_centring;
+        }
+      }
       fr.distance_m = (state.position - c).norm();
       double dmin = kNaN;
       for (int j = 0; j < kJointCount; ++j)
@@ -238,6 +248,7 @@ ClipResult simulate(const ClipReplay& clip, System& system, PerceptionModel& per
       Eigen::Vector3d axis;
       if (p.best_view_axis != nullptr && p.best_view_axis(truth, axis)) {
         fr.angle_to_best_view_deg = angle_to_axis_deg(state.position, c, axis);
+        true_axis = axis;
         S.angles.add(fr.angle_to_best_view_deg);
         if (std::isfinite(fr.angle_to_best_view_deg)) angles.push_back(fr.angle_to_best_view_deg);
       }
@@ -281,6 +292,7 @@ ClipResult simulate(const ClipReplay& clip, System& system, PerceptionModel& per
     fr.status = cmd.status;
     fr.retries = cmd.retries;
     fr.target = cmd.target;
+    if (cmd.target.allFinite() && true_axis.allFinite()) fr.target_angle_deg = angle_to_axis_deg(cmd.target, c, true_axis);
     gimbal = cmd.gimbal_pitch;
     if (std::isfinite(cmd.gimbal_yaw)) pan = cmd.gimbal_yaw;
     if (cmd.plan != nullptr) {
@@ -334,6 +346,7 @@ ClipResult simulate(const ClipReplay& clip, System& system, PerceptionModel& per
   }
   S.fraction_in_frame = S.frames > 0 ? double(n_in_frame) / double(S.frames) : kNaN;
   S.mean_projected_spread = n_spread > 0 ? sum_spread / double(n_spread) : kNaN;
+  S.mean_centring_deg = n_centring > 0 ? sum_centring / double(n_centring) : kNaN;
   S.rms_jerk = n_jerk > 0 ? std::sqrt(sum_jerk2 / double(n_jerk)) : 0;
   auto quantile = [](std::vector<double>& v, double q) {
     const auto i = static_cast<std::size_t>(std::min(double(v.size() - 1), std::floor(q * double(v.size()))));

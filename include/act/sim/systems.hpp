@@ -56,6 +56,9 @@ class ActSystem {
     else
       c.status = status_code(out_.status);
     c.status.stretched = stretched;
+    // The reachable mode's minimal-time segment (the stretches failed): "new_view(minimal_time)".
+    if (out_.has_segment() && out_.status != S::escape && out_.timing == cinematographer::SegmentTiming::minimal_time)
+      c.status = status_code(out_.status, out_.timing);
     if (out_.has_segment()) c.target = out_.target;
     else if (out_.replan_tried || out_.status == S::view_skipped) c.target = out_.viewpoint.position;
     if (out_.has_segment()) c.plan = &out_.segment;

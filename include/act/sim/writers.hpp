@@ -69,7 +69,7 @@ inline void write_frames_csv(const std::filesystem::path& file, const std::vecto
   os << "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,ax_mps2,ay_mps2,az_mps2,jerk_mps3,yaw_rad,gimbal_pitch_rad,"
         "subject_x_m,subject_y_m,subject_z_m,angle_to_best_view_deg,projected_spread,in_frame,distance_m,"
         "nearest_joint_m,speed_mps,acceleration_mps2,measured_joints,replanned,retries,target_x_m,target_y_m,"
-        "target_z_m,camera_yaw_rad,status\n";
+        "target_z_m,camera_yaw_rad,status,target_angle_deg,centring_deg\n";
   for (const auto& f : frames) {
     using detail::num;
     using detail::vec;
@@ -104,7 +104,11 @@ inline void write_frames_csv(const std::filesystem::path& file, const std::vecto
     vec(os, f.target);
     os << ',';
     num(os, f.camera_yaw);
-    os << ',' << to_string(f.status) << '\n';
+    os << ',' << to_string(f.status) << ',';
+    num(os, f.target_angle_deg);
+    os << ',';
+    num(os, f.centring_deg);
+    os << '\n';
   }
   if (!os) throw InvalidParameter("output file", "write failed: " + file.string());
 }
@@ -152,6 +156,7 @@ inline void write_summary_json(std::ostream& os, const ClipSummary& s, const std
   field("median_angle_deg", s.median_angle_deg);
   field("fraction_in_frame", s.fraction_in_frame);
   field("mean_projected_spread", s.mean_projected_spread);
+  field("mean_centring_deg", s.mean_centring_deg);
   field("min_distance_m", s.min_distance_m);
   field("min_nearest_joint_m", s.min_nearest_joint_m);
   field("max_speed_mps", s.max_speed);
