@@ -78,9 +78,9 @@ struct Options {
   bool escape = true;
   act::cinematographer::Heading heading = act::cinematographer::Heading::paper;
   act::cinematographer::PlanningMode planning_mode = act::cinematographer::PlanningMode::paper;
-  std::vector<std::string> ideas{"hysteresis"};  // ReachableParams' defaults
-  double window_tau = 1, carrot_distance = 1;
-  double arrival_horizon = 1, gate_release = 2.5;
+  std::vector<std::string> ideas{"arrival", "hysteresis", "elevation", "carrot", "step"};  // ReachableParams' defaults
+  double window_tau = 1, carrot_distance = 2, step_angle_deg = 30, commit_follow_deg = 20, commit_margin = 0.1, near_margin = 1;
+  double arrival_horizon = 0.3, gate_release = 2.5;
   double escape_horizon = 2.0, escape_margin = 0.5;
   // Planning (Sec. IV.B)
   double vmax = 1.5, amax = 2.5, max_yaw_rate_deg = 1.5 / kDeg, stretch = 1.2, safety_radius = 2;
@@ -143,11 +143,18 @@ act::cinematographer::CinematographerParams<double> act_params(const Options& o)
   p.reachable.arrival = has("arrival");
   p.reachable.sign = has("sign");
   p.reachable.hysteresis = has("hysteresis");
-  p.reachable.minimal_time = has("minimal-time");
+  p.reachable.minimal_time = has("minimal-time") || has("minimal-time-any");
+  p.reachable.minimal_time_below_t0 = has("minimal-time-any");
   p.reachable.elevation = has("elevation");
   p.reachable.window = has("window");
   p.reachable.window_tau = o.window_tau;
   p.reachable.carrot = has("carrot");
+  p.reachable.step = has("step");
+  p.reachable.near_margin = o.near_margin;
+  p.reachable.commit = has("commit");
+  p.reachable.commit_follow = o.commit_follow_deg * kDeg;
+  p.reachable.commit_margin = o.commit_margin;
+  p.reachable.step_angle = o.step_angle_deg * kDeg;
   p.reachable.carrot_distance = o.carrot_distance;
   p.reachable.arrival_horizon = o.arrival_horizon;
   p.reachable.gate_release = o.gate_release;
@@ -532,11 +539,23 @@ int main(int argc, char** argv) {
   app.add_option("--ideas", o.ideas, "With --planning-mode reachable: its ideas to use, comma-separated, from arrival, sign, "
                                      "hysteresis, minimal-time, elevation, carrot, window ('none' for none; the default is "
                                      "what measured a gain on both sets, docs/results.md).")
-      ->delimiter(',')->check(act::apps::one_of({"arrival", "sign", "hysteresis", "minimal-time", "elevation", "window", "carrot", "none"}))
+      ->delimiter(',')->check(act::apps::one_of({"arrival", "sign", "hysteresis", "minimal-time", "elevation", "window", "carrot", "step", "commit", "minimal-time-any", "none"}))
       ->capture_default_str()->group(g_vp);
   app.add_option("--carrot-distance", o.carrot_distance, "Reachable mode (carrot): distance (m) along the way to the view "
                                                          "that each segment goes (at least the braking distance).")
       ->check(finite_range(0.05, 100, "m"))->capture_default_str()->group(g_vp);
+  app.add_option("--step-angle", o.step_angle_deg, "Reachable mode (step): largest turn (deg) around the subject of the "
+                                                   "step toward a view out of reach.")
+      ->check(finite_range(1, 180, "deg"))->capture_default_str()->group(g_vp);
+  app.add_option("--commit-follow", o.commit_follow_deg, "Reachable mode (commit): a new view within this angle (deg) of "
+                                                         "the committed one is followed at once.")
+      ->check(finite_range(1, 89, "deg"))->capture_default_str()->group(g_vp);
+  app.add_option("--commit-margin", o.commit_margin, "Reachable mode (commit): share of the recent frames (window-tau) by "
+                                                     "which a farther new view must beat the committed one.")
+      ->check(finite_range(0, 0.99))->capture_default_str()->group(g_vp);
+  app.add_option("--near-margin", o.near_margin, "Reachable mode: nearer than r_s + escape margin + this (m) the step and "
+                                                 "carrot give way to the paper's retreat (0: never).")
+      ->check(finite_range(0, 100, "m"))->capture_default_str()->group(g_vp);
   app.add_option("--window-tau", o.window_tau, "Reachable mode (window): time constant of the best-view window (s).")
       ->check(finite_range(0.01, 100, "s"))->capture_default_str()->group(g_vp);
   app.add_option("--arrival-horizon", o.arrival_horizon, "Reachable mode (arrival): longest lead of the subject centre (s).")

@@ -330,6 +330,9 @@ class Cinematographer {
     // 3. Viewpoint of the predicted pose, from the current camera.
     out.viewpoint = selector_.update(predicted_, now + dt, CameraPose<Scalar>{drone.position, drone.yaw});
     const bool reach = p_.planning_mode == PlanningMode::reachable;
+    // Near the subject the reachable mode's step and carrot give way to the paper's retreat.
+    const bool near = reach && p_.reachable.near_margin > 0 &&
+                      (drone.position - centre_now).norm() < p_.planning.safety_radius + p_.escape.margin + p_.reachable.near_margin;
     if (reach) reach_.shape(now, out.viewpoint, drone, p_.viewpoint, p_.reachable, p_.planning.limits.max_acceleration);
     out.view_status = out.viewpoint.status;
     const Vec3 centre_next = out.viewpoint.subject_centre;
@@ -349,13 +352,23 @@ class Cinematographer {
     in.subject.acceleration.setZero();
     // Reachable mode: the view around the centre predicted at the segment's arrival.
     const Vec3 lead = reach ? ReachableView<Scalar>::lead(v, planner_.initial_duration(in), dt, p_.reachable) : Vec3::Zero();
-    if (reach)
-      in.target_position = ReachableView<Scalar>::carrot(lift(Vec3(in.target_position + lead)), drone,
-                                                         p_.planning.limits.max_acceleration, p_.reachable);
+    if (reach) in.target_position = lift(Vec3(in.target_position + lead));
     out.replan_tried = true;
     out.target = in.target_position;
     out.plan_status = reach ? ReachableView<Scalar>::plan(planner_, in, p_.reachable, plan_, out.timing) : planner_.update(in, plan_);
     out.retries = plan_.retries;
+    // Reachable mode, carrot: the segment to the view passed (limits and sphere); fly one to a
+    // nearer point on the way instead, if that is certified too.
+    if (reach && !near && p_.reachable.carrot && planning::has_segment(out.plan_status)) {
+      planning::ReplanInput<Scalar> on_way = in;
+      on_way.target_position = ReachableView<Scalar>::carrot(in.target_position, drone, p_.planning.limits.max_acceleration,
+                                                             p_.reachable);
+      if (on_way.target_position != in.target_position && planning::has_segment(planner_.update(on_way, carrot_plan_))) {
+        plan_ = carrot_plan_;
+        out.target = on_way.target_position;
+        out.retries = plan_.retries;
+      }
+    }
     if (planning::has_segment(out.plan_status)) {
       out.segment = plan_.segment;
       out.status = out.viewpoint.held ? CinematographerStatus::held_view : CinematographerStatus::new_view;
@@ -373,14 +386,13 @@ class Cinematographer {
         bool pc = false, hc = false;
         const Scalar az = std::atan2(off.y(), off.x());
         const Vec3 dir = reach ? ReachableView<Scalar>::retreat_direction(off, out.viewpoint.direction, centre_next,
-                                                                          out.viewpoint.radius, p_.viewpoint, p_.reachable)
+                                                                          out.viewpoint.radius, p_.viewpoint, p_.reachable,
+                                                                          !near && primary != planning::PlanStatus::enters_safety_sphere)
                                : viewpoint::detail::limit_direction<Scalar>(Vec3(off.normalized()), centre_next,
                                                                             out.viewpoint.radius, az, p_.viewpoint, pc, hc);
         planning::ReplanInput<Scalar> back = in;
         back.target_position = centre_next + out.viewpoint.radius * dir;
-        if (reach)
-          back.target_position = ReachableView<Scalar>::carrot(lift(Vec3(back.target_position + lead)), drone,
-                                                               p_.planning.limits.max_acceleration, p_.reachable);
+        if (reach) back.target_position = lift(Vec3(back.target_position + lead));
         back.target_yaw = target_yaw(std::atan2(-dir.y(), -dir.x()), drone.position, centre_next);
         out.retreat_status = reach ? ReachableView<Scalar>::plan(planner_, back, p_.reachable, plan_, out.timing)
                                    : planner_.update(back, plan_);
@@ -456,6 +468,7 @@ class Cinematographer {
   planning::SafetyGuard<Scalar> guard_;           ///< look-ahead and escape (escape_on_danger)
   planning::GuardResult<Scalar> guard_result_;
   planning::ReplanOutput<Scalar> plan_;
+  planning::ReplanOutput<Scalar> carrot_plan_;  ///< reachable mode, carrot: the segment to the nearer point
   Frame refined_, predicted_, velocity_;
   Scalar gimbal_ = 0;
   Scalar pan_ = std::numeric_limits<Scalar>::quiet_NaN();  ///< last pan command; NaN: none yet

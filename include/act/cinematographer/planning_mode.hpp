@@ -70,16 +70,25 @@ constexpr std::string_view to_string(SegmentTiming t) noexcept {
 template <typename Scalar = double>
 struct ReachableParams {
   // Defaults: only what measured a gain on both sets (docs/results.md, "Planning modes").
-  bool arrival = false;              ///< aim at the centre predicted at the segment's arrival
-  Scalar arrival_horizon = 1;        ///< s, longest extrapolation of the centre (> 0)
+  bool arrival = true;               ///< aim at the centre predicted at the segment's arrival
+  Scalar arrival_horizon = Scalar(0.3);  ///< s, longest extrapolation of the centre (> 0)
   bool sign = false;                 ///< side of the view axis by the time to reach it
   Scalar sign_hysteresis = Scalar(0.5);  ///< m: the other side must be this much nearer to switch (>= 0)
   bool hysteresis = true;            ///< Eq. 6 gate with hysteresis
   Scalar gate_release = Scalar(2.5);          ///< epsilon above which a hold ends (>= viewpoint.epsilon_threshold)
   bool minimal_time = false;         ///< minimal certified T >= T0 when the stretches fail
-  bool elevation = false;            ///< a retreat takes the view's elevation
-  bool carrot = false;               ///< plan to a point at most carrot_distance (or the braking distance) along the way
-  Scalar carrot_distance = 1;        ///< m (> 0)
+  bool minimal_time_below_t0 = false;  ///< let that search start below T0 (at |dp| / vmax)
+  bool elevation = true;             ///< a retreat takes the view's elevation
+  bool carrot = true;                ///< plan to a point at most carrot_distance (or the braking distance) along the way
+  Scalar carrot_distance = 2;        ///< m (> 0)
+  bool step = true;                  ///< a view out of reach (stretches failed): a step toward it, not a retreat
+  Scalar step_angle = Scalar(0.5);   ///< rad, largest turn around the subject of that step (> 0)
+  bool commit = false;               ///< keep the committed view unless a new one has been the better one recently
+  Scalar commit_follow = Scalar(0.35);   ///< rad: a view within this of the committed one is followed at once
+  Scalar commit_margin = Scalar(0.1);    ///< share of the recent frames by which the new view must win (>= 0)
+  /// m over r_s + escape.margin: nearer the subject than this the mode's step and carrot give
+  /// way to the paper's retreat and segment (backing away first). 0 disables the rule.
+  Scalar near_margin = 1;
   bool window = false;               ///< aim at the consensus axis of the recent best views
   Scalar window_tau = 1;             ///< s, time constant of the window's exponential weights (> 0)
 
@@ -90,6 +99,11 @@ struct ReachableParams {
       throw InvalidParameter("reachable.sign_hysteresis", "must be finite and >= 0");
     if (!(carrot_distance > 0) || !std::isfinite(carrot_distance))
       throw InvalidParameter("reachable.carrot_distance", "must be finite and > 0");
+    if (!(step_angle > 0) || !(step_angle <= Scalar(3.2))) throw InvalidParameter("reachable.step_angle", "must be in (0, pi]");
+    if (!(commit_follow > 0) || !(commit_follow < Scalar(1.58)))
+      throw InvalidParameter("reachable.commit_follow", "must be in (0, pi/2)");
+    if (!(commit_margin >= 0) || !(commit_margin < 1)) throw InvalidParameter("reachable.commit_margin", "must be in [0, 1)");
+    if (!(near_margin >= 0) || !std::isfinite(near_margin)) throw InvalidParameter("reachable.near_margin", "must be finite and >= 0");
     if (!(window_tau > 0) || !std::isfinite(window_tau)) throw InvalidParameter("reachable.window_tau", "must be finite and > 0");
     if (!(gate_release >= 1) || !std::isfinite(gate_release))
       throw InvalidParameter("reachable.gate_release", "must be finite and >= 1");
@@ -107,6 +121,7 @@ class ReachableView {
   void reset() noexcept {
     count_ = 0;
     head_ = 0;
+    have_commit_ = false;
     holding_ = false;
     have_last_ = false;
     last_dir_ = Vec3::UnitX();
@@ -129,6 +144,14 @@ class ReachableView {
     const Scalar fb_az = off.head(2).norm() > Scalar(1e-9) ? std::atan2(off.y(), off.x()) : std::atan2(last_dir_.y(), last_dir_.x());
     Vec3 dir = vp.best_view;  // e3, signed toward the current camera by the selector
     if (rp.window && vp.epsilon >= vpp.epsilon_threshold) push(t, dir);
+    if (rp.commit && fresh) push(t, dir);
+    if (rp.commit && have_commit_ && fresh) {
+      if (dir.dot(commit_) < 0) dir = -dir;  // the side of the committed view
+      if (dir.dot(commit_) < std::cos(rp.commit_follow)) {
+        const Scalar c30 = std::cos(frames::pi<Scalar>() / 6);
+        if (!(share(t, dir, c30, rp.window_tau) > share(t, commit_, c30, rp.window_tau) + rp.commit_margin)) dir = commit_;
+      }
+    }
     if (rp.window && count_ > 0) {
       const Vec3 a = consensus(t, rp.window_tau);
       dir = a.dot(dir) >= 0 ? a : Vec3(-a);
@@ -138,6 +161,10 @@ class ReachableView {
       const Scalar threshold = holding_ ? rp.gate_release : vpp.epsilon_threshold;
       held = vp.epsilon < threshold;
       holding_ = held;
+    }
+    if (rp.commit && !held) {
+      commit_ = dir;
+      have_commit_ = true;
     }
     if (held) {
       dir = have_last_ ? last_dir_ : vp.direction;
@@ -192,9 +219,21 @@ class ReachableView {
   /// The retreat's direction: the current azimuth from the centre, at the view's elevation
   /// (`elevation`) or the current one (the paper's retreat), within the limits.
   static Vec3 retreat_direction(const Vec3& off, const Vec3& view_dir, const Vec3& centre, Scalar radius,
-                                const viewpoint::ViewpointParams<Scalar>& vpp, const ReachableParams<Scalar>& rp) noexcept {
+                                const viewpoint::ViewpointParams<Scalar>& vpp, const ReachableParams<Scalar>& rp,
+                                bool out_of_reach) noexcept {
     const Scalar az = std::atan2(off.y(), off.x());
     Vec3 d = off.normalized();
+    if (rp.step && out_of_reach) {
+      // Turn from the current direction toward the view by at most step_angle (on the great circle).
+      const Scalar ang = std::acos(std::clamp(d.dot(view_dir), Scalar(-1), Scalar(1)));
+      if (ang > Scalar(1e-6)) {
+        const Scalar f = std::min(Scalar(1), rp.step_angle / ang);
+        const Vec3 perp = view_dir - d * d.dot(view_dir);
+        if (perp.norm() > Scalar(1e-9)) d = std::cos(f * ang) * d + std::sin(f * ang) * perp.normalized();
+      }
+      bool pc = false, hc = false;
+      return viewpoint::detail::limit_direction<Scalar>(d, centre, radius, az, vpp, pc, hc);
+    }
     if (rp.elevation) {
       const Scalar el = std::atan2(view_dir.z(), view_dir.head(2).norm());
       d = frames::direction_from_yaw_pitch(az, el);
@@ -214,7 +253,7 @@ class ReachableView {
     const auto& pp = planner.params();
     const planning::MinSnapFamily<Scalar> fam(in.start, in.target_position, in.target_yaw, planning::EndCondition::rest);
     planning::MinimalTimeParams<Scalar> o = planner.search_params(in, out.initial_duration, true);
-    o.min_duration = std::max(o.min_duration, out.initial_duration);
+    if (!rp.minimal_time_below_t0) o.min_duration = std::max(o.min_duration, out.initial_duration);
     if (!(o.max_duration > o.min_duration)) return s;
     const planning::MinimalTimeSearch<Scalar> search(fam, pp.limits, &in.subject, pp.safety_radius);
     const planning::MinimalTimeResult<Scalar> r = search.run(o);
@@ -231,6 +270,19 @@ class ReachableView {
     axes_[static_cast<std::size_t>(head_)] = axis;
     head_ = (head_ + 1) % kWindow;
     count_ = std::min(count_ + 1, kWindow);
+  }
+
+  /// The weighted share (w_i = exp(-(t - t_i) / tau)) of the remembered best-view axes
+  /// within acos(cos_max) of the unsigned axis `a`: how often `a` was a good view lately.
+  Scalar share(Scalar t, const Vec3& a, Scalar cos_max, Scalar tau) const noexcept {
+    Scalar in = 0, all = 0;
+    for (int i = 0; i < count_; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      const Scalar w = std::exp(-(t - times_[k]) / tau);
+      all += w;
+      if (std::abs(axes_[k].dot(a)) >= cos_max) in += w;
+    }
+    return all > 0 ? in / all : Scalar(0);
   }
 
   /// The principal axis of sum w_i a_i a_i^T over the window, w_i = exp(-(t - t_i) / tau):
@@ -258,6 +310,8 @@ class ReachableView {
   int count_ = 0, head_ = 0;
   bool holding_ = false;
   bool have_last_ = false;
+  bool have_commit_ = false;
+  Vec3 commit_ = Vec3::UnitX();  ///< the committed view axis (signed, before the limits)
   Vec3 last_dir_ = Vec3::UnitX();
 };
 
