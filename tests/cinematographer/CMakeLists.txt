@@ -1,3 +1,4 @@
 act_add_test(NAME test_cinematographer SOURCES test_cinematographer.cpp)
 act_add_test(NAME test_cinematographer_loop SOURCES test_cinematographer_loop.cpp MOCAP)
 act_add_test(NAME test_cinematographer_latency SOURCES test_cinematographer_latency.cpp)
+act_add_test(NAME test_planning_mode SOURCES test_planning_mode.cpp MOCAP)

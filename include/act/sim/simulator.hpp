@@ -225,7 +225,7 @@ ClipResult simulate(const ClipReplay& clip, System& system, PerceptionModel& per
     fr.yaw = state.yaw;
     fr.gimbal_pitch = gimbal;
     fr.camera_yaw = p.gimbal_pan ? pan : state.yaw;
-    Eigen::Vector3d c, true_axis = Eigen::Vector3d::Constant(kNaN);
+    Eigen::Vector3d c = Eigen::Vector3d::Zero(), true_axis = Eigen::Vector3d::Constant(kNaN);
     if (centroid(truth, c)) {
       fr.subject_centre = c;
       {
