@@ -1,32 +1,45 @@
 // act/cinematographer/planning_mode.hpp: act's camera-planning mode beyond the paper
-// ("reachable": plan to the view the drone can actually reach), next to the paper's.
+// ("reachable": plan to a view the drone can actually reach), next to the paper's.
 //
 // The paper (Sec. IV) re-plans every frame to the best view of the pose predicted one frame
 // ahead, with the Eq. 6 gate and the side of the view axis decided frame by frame, and gives
-// up on a segment that stays infeasible after five 1.2x stretches. On the CMU clips most
-// segments are stretched, and many are rejected (the loop then retreats or keeps flying),
-// although the drone needs seconds to get anywhere. The reachable mode changes what the loop
-// aims at and how it times the segment, never what is certified: every segment still goes
-// through the same certified limits and safety sphere, and the look-ahead escape runs after
-// it. Its ideas, each a switch of ReachableParams (measured one by one in docs/results.md):
-//   arrival      aim at the subject centre predicted at the segment's arrival: the centre
-//                extrapolated at the model's velocity over the estimated duration T0 of the
-//                segment (the planner's trapezoidal time), at most `arrival_horizon` (the
-//                constant-velocity prediction is not trusted further), instead of one frame.
-//   sign         the side of the view axis (+-e3) by the time to reach it: the candidate
-//                nearer the point where the drone would stop if it braked now (its momentum
-//                counted), with a hysteresis for the side of the last target, instead of the
-//                side of the current camera position frame by frame.
-//   hysteresis   the Eq. 6 gate with hysteresis: a hold starts when epsilon < the paper's
-//                threshold and ends only when epsilon > `gate_release`, so the gait's
-//                ambiguous phases do not switch the target at every other frame.
-//   minimal_time when the paper's stretches fail (infeasible_after_retries), the smallest
-//                certified-feasible-and-safe T >= T0 (planning::MinimalTimeSearch) instead of
-//                giving up: never shorter than the paper's first try, so no more aggressive.
-//   elevation    a retreat (segment to the view rejected) keeps the current azimuth but takes
-//                the view's elevation instead of the current one: backing away from a walker
-//                otherwise climbs with every retreat and escape, away from the best view.
-// Per frame: noexcept, no allocation (fixed-size state).
+// up on a segment that stays infeasible after five 1.2x stretches; act then retreats to the
+// current bearing. On the CMU clips most segments are stretched and many are rejected
+// (`infeasible_after_retries`, mostly on speed: the C^3 start carries the acceleration of the
+// last segment), and a retreat anchors the drone at a bearing it wanted to leave. The
+// reachable mode changes what the loop aims at and how far each segment goes, never what is
+// certified: every segment goes through the same certified limits and safety sphere, and the
+// look-ahead escape runs after it. Its ideas, each a switch of ReachableParams (measured one
+// by one over five start bearings, docs/results.md "Planning modes"; default = on):
+//   arrival    (on)  aim at the subject centre extrapolated at the model's velocity over the
+//                    segment's estimated duration T0 beyond the one frame the view already
+//                    predicts, at most `arrival_horizon` = 0.3 s (the constant-velocity
+//                    prediction is not trusted further).
+//   hysteresis (on)  the Eq. 6 gate with hysteresis: a hold starts when epsilon < the paper's
+//                    threshold and ends only when epsilon > `gate_release` = 2.5.
+//   elevation  (on)  a retreat keeps the current azimuth but takes the view's elevation
+//                    (backing away from a walker otherwise climbs with every retreat).
+//   step       (on)  a view out of reach (its segment failed on the limits, not the sphere): a
+//                    segment to the direction turned from the current one toward the view by
+//                    at most `step_angle` = 30 deg, instead of the retreat to the current bearing.
+//   carrot     (on)  once the segment to the view is certified, fly instead the one to the
+//                    point max(`carrot_distance` = 2 m, braking distance) along the way, if it
+//                    is certified too: a rest-to-rest segment to a far view is stretched to
+//                    seconds (its speed peaks at 2.19 L / T) and, re-planned every frame, gets
+//                    the drone going slowly.
+//   near rule        within r_s + escape.margin + `near_margin` (1 m) of the subject, step and
+//                    carrot give way to the paper's retreat and segment.
+//   sign       (off) the side of +-e3 by the time to reach it (the candidate nearer where the
+//                    drone would stop braking), with a hysteresis for the last side.
+//   minimal_time (off) after failed stretches, the smallest certified T >= T0
+//                    (planning::MinimalTimeSearch).
+//   commit     (off) keep the committed view unless a far new one was the better one over
+//                    the recent frames (window_tau).
+//   window     (off) aim at the principal axis of the recent best-view axes.
+// The sphere is kept by the certificates and the look-ahead guard as in the paper mode, not by
+// this file: several of the combinations measured came within 1.6-1.9 m on single starts
+// (docs/results.md lists them); the default kept >= 2.01 m on every one of its 125 flights (25 clips x 5 starts).
+// Per frame: noexcept, no allocation (fixed-size state: a 64-sample ring of view axes).
 #pragma once
 
 #include <act/core/error.hpp>
