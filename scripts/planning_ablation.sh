@@ -23,6 +23,7 @@ for i in $DEFAULT; do configs+=("default without $i|$R --ideas $(echo $DEFAULT |
 configs+=("default + minimal-time|$R --ideas arrival,hysteresis,elevation,carrot,step,minimal-time")
 configs+=("default + sign|$R --ideas arrival,hysteresis,elevation,carrot,step,sign")
 configs+=("default, no near-subject rule|$R --near-margin 0")
+configs+=("default, retreat elevation all the way|$R --elevation-step 180")
 names=()
 for c in "${configs[@]}"; do
   label=${c%%|*}; args=${c#*|}; name=$(echo "$label" | tr ' ,()+' '_____')

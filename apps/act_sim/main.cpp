@@ -79,7 +79,7 @@ struct Options {
   act::cinematographer::Heading heading = act::cinematographer::Heading::paper;
   act::cinematographer::PlanningMode planning_mode = act::cinematographer::PlanningMode::paper;
   std::vector<std::string> ideas{"arrival", "hysteresis", "elevation", "carrot", "step"};  // ReachableParams' defaults
-  double window_tau = 1, carrot_distance = 2, step_angle_deg = 30, commit_follow_deg = 20, commit_margin = 0.1, near_margin = 1;
+  double window_tau = 1, carrot_distance = 2, step_angle_deg = 30, commit_follow_deg = 20, commit_margin = 0.1, near_margin = 1, elevation_step_deg = 12;
   double arrival_horizon = 0.3, gate_release = 2.5;
   double escape_horizon = 2.0, escape_margin = 0.5;
   // Planning (Sec. IV.B)
@@ -151,6 +151,7 @@ act::cinematographer::CinematographerParams<double> act_params(const Options& o)
   p.reachable.carrot = has("carrot");
   p.reachable.step = has("step");
   p.reachable.near_margin = o.near_margin;
+  p.reachable.elevation_step = o.elevation_step_deg * kDeg;
   p.reachable.commit = has("commit");
   p.reachable.commit_follow = o.commit_follow_deg * kDeg;
   p.reachable.commit_margin = o.commit_margin;
@@ -556,6 +557,9 @@ int main(int argc, char** argv) {
   app.add_option("--near-margin", o.near_margin, "Reachable mode: nearer than r_s + escape margin + this (m) the step and "
                                                  "carrot give way to the paper's retreat (0: never).")
       ->check(finite_range(0, 100, "m"))->capture_default_str()->group(g_vp);
+  app.add_option("--elevation-step", o.elevation_step_deg, "Reachable mode (elevation): largest change (deg) of a retreat's "
+                                                            "elevation toward the view's (180: all the way).")
+      ->check(finite_range(1, 180, "deg"))->capture_default_str()->group(g_vp);
   app.add_option("--window-tau", o.window_tau, "Reachable mode (window): time constant of the best-view window (s).")
       ->check(finite_range(0.01, 100, "s"))->capture_default_str()->group(g_vp);
   app.add_option("--arrival-horizon", o.arrival_horizon, "Reachable mode (arrival): longest lead of the subject centre (s).")

@@ -112,6 +112,7 @@ set(cases
   "act_sim|--commit-follow|--commit-follow|90"
   "act_sim|--commit-margin|--commit-margin|1"
   "act_sim|--window-tau|--window-tau|0"
+  "act_sim|--elevation-step|--elevation-step|0"
   # act_mocap
   "*act_mocap|--clip|${NODIR}/x.bvh"
   "act_mocap|--clip|--clip|synthetic:"

@@ -81,11 +81,15 @@ int main() {
                                                                       rp, true);
     ACT_CHECK_NEAR(std::acos(d.dot(Vector3d::UnitX())), act::deg(30.0), 1e-9);
     ACT_CHECK(d.y() > 0);
-    // Not out of reach (the sphere rejected the view): the paper's retreat bearing, at the view's elevation.
+    // Not out of reach (the sphere rejected the view): the paper's retreat bearing, its elevation
+    // turned toward the (horizontal) view's by at most elevation_step (12 deg): 26.6 -> 14.6 deg.
     const Vector3d r = cin::ReachableView<double>::retreat_direction(Vector3d(4, 0, 2), Vector3d(0, 1, 0), centre, 4, vpp,
                                                                       rp, false);
     ACT_CHECK_NEAR(r.y(), 0.0, 1e-12);
-    ACT_CHECK_NEAR(r.z(), 0.0, 1e-12);  // elevation of the (horizontal) view, not the drone's 26.6 deg
+    ACT_CHECK_NEAR(std::asin(r.z()), std::atan2(2.0, 4.0) - act::deg(12.0), 1e-9);
+    rp.elevation_step = act::deg(180.0);  // all the way: the view's elevation
+    ACT_CHECK_NEAR(cin::ReachableView<double>::retreat_direction(Vector3d(4, 0, 2), Vector3d(0, 1, 0), centre, 4, vpp, rp, false).z(),
+                   0.0, 1e-12);
     // Carrot: at most carrot_distance ahead at rest, the braking distance v^2 / a at speed.
     act::planning::DroneState<double> s;
     rp.carrot_distance = 2;
@@ -117,6 +121,9 @@ int main() {
     p = reachable();
     p.reachable.step_angle = -1;
     ACT_CHECK_THROWS(cin::Cinematographer<double>{p}, act::InvalidParameter, "reachable.step_angle");
+    p = reachable();
+    p.reachable.elevation_step = 0;
+    ACT_CHECK_THROWS(cin::Cinematographer<double>{p}, act::InvalidParameter, "reachable.elevation_step");
   }
 
   static_assert(noexcept(std::declval<cin::Cinematographer<double>&>().update(

@@ -17,8 +17,9 @@
 //                    prediction is not trusted further).
 //   hysteresis (on)  the Eq. 6 gate with hysteresis: a hold starts when epsilon < the paper's
 //                    threshold and ends only when epsilon > `gate_release` = 2.5.
-//   elevation  (on)  a retreat keeps the current azimuth but takes the view's elevation
-//                    (backing away from a walker otherwise climbs with every retreat).
+//   elevation  (on)  a retreat keeps the current azimuth but turns its elevation toward the
+//                    view's, by at most `elevation_step` = 12 deg per retreat (backing away from
+//                    a walker otherwise climbs with every retreat; all the way, it descends jerkily).
 //   step       (on)  a view out of reach (its segment failed on the limits, not the sphere): a
 //                    segment to the direction turned from the current one toward the view by
 //                    at most `step_angle` = 30 deg, instead of the retreat to the current bearing.
@@ -91,7 +92,8 @@ struct ReachableParams {
   Scalar gate_release = Scalar(2.5);          ///< epsilon above which a hold ends (>= viewpoint.epsilon_threshold)
   bool minimal_time = false;         ///< minimal certified T >= T0 when the stretches fail
   bool minimal_time_below_t0 = false;  ///< let that search start below T0 (at |dp| / vmax)
-  bool elevation = true;             ///< a retreat takes the view's elevation
+  bool elevation = true;             ///< a retreat turns its elevation toward the view's
+  Scalar elevation_step = Scalar(0.2094395102393195);  ///< rad (12 deg), largest change of that elevation per retreat (> 0; >= pi: all the way)
   bool carrot = true;                ///< plan to a point at most carrot_distance (or the braking distance) along the way
   Scalar carrot_distance = 2;        ///< m (> 0)
   bool step = true;                  ///< a view out of reach (stretches failed): a step toward it, not a retreat
@@ -116,6 +118,8 @@ struct ReachableParams {
     if (!(commit_follow > 0) || !(commit_follow < Scalar(1.58)))
       throw InvalidParameter("reachable.commit_follow", "must be in (0, pi/2)");
     if (!(commit_margin >= 0) || !(commit_margin < 1)) throw InvalidParameter("reachable.commit_margin", "must be in [0, 1)");
+    if (!(elevation_step > 0) || !std::isfinite(elevation_step))
+      throw InvalidParameter("reachable.elevation_step", "must be finite and > 0");
     if (!(near_margin >= 0) || !std::isfinite(near_margin)) throw InvalidParameter("reachable.near_margin", "must be finite and >= 0");
     if (!(window_tau > 0) || !std::isfinite(window_tau)) throw InvalidParameter("reachable.window_tau", "must be finite and > 0");
     if (!(gate_release >= 1) || !std::isfinite(gate_release))
@@ -248,7 +252,9 @@ class ReachableView {
       return viewpoint::detail::limit_direction<Scalar>(d, centre, radius, az, vpp, pc, hc);
     }
     if (rp.elevation) {
-      const Scalar el = std::atan2(view_dir.z(), view_dir.head(2).norm());
+      const Scalar el_now = std::atan2(d.z(), d.head(2).norm());
+      const Scalar el = el_now + std::clamp(std::atan2(view_dir.z(), view_dir.head(2).norm()) - el_now, -rp.elevation_step,
+                                            rp.elevation_step);
       d = frames::direction_from_yaw_pitch(az, el);
     }
     bool pc = false, hc = false;
