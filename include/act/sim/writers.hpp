@@ -69,7 +69,7 @@ inline void write_frames_csv(const std::filesystem::path& file, const std::vecto
   os << "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,ax_mps2,ay_mps2,az_mps2,jerk_mps3,yaw_rad,gimbal_pitch_rad,"
         "subject_x_m,subject_y_m,subject_z_m,angle_to_best_view_deg,projected_spread,in_frame,distance_m,"
         "nearest_joint_m,speed_mps,acceleration_mps2,measured_joints,replanned,retries,target_x_m,target_y_m,"
-        "target_z_m,camera_yaw_rad,status,target_angle_deg,centring_deg\n";
+        "target_z_m,camera_yaw_rad,target_angle_deg,centring_deg,status\n";
   for (const auto& f : frames) {
     using detail::num;
     using detail::vec;
@@ -104,11 +104,11 @@ inline void write_frames_csv(const std::filesystem::path& file, const std::vecto
     vec(os, f.target);
     os << ',';
     num(os, f.camera_yaw);
-    os << ',' << to_string(f.status) << ',';
+    os << ',';
     num(os, f.target_angle_deg);
     os << ',';
     num(os, f.centring_deg);
-    os << '\n';
+    os << ',' << to_string(f.status) << '\n';
   }
   if (!os) throw InvalidParameter("output file", "write failed: " + file.string());
 }
