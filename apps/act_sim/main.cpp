@@ -84,6 +84,10 @@ struct Options {
   bool retreat = true;
   bool escape = true;
   act::cinematographer::Heading heading = act::cinematographer::Heading::paper;
+  act::cinematographer::PlanningMode planning_mode = act::cinematographer::PlanningMode::paper;
+  std::vector<std::string> ideas{"arrival", "hysteresis", "elevation", "carrot", "step"};  // ReachableParams' defaults
+  double window_tau = 1, carrot_distance = 2, step_angle_deg = 30, commit_follow_deg = 20, commit_margin = 0.1, near_margin = 1, elevation_step_deg = 12;
+  double arrival_horizon = 0.3, gate_release = 2.5;
   double escape_horizon = 2.0, escape_margin = 0.5;
   // Planning (Sec. IV.B)
   double vmax = 1.5, amax = 2.5, max_yaw_rate_deg = 1.5 / kDeg, stretch = 1.2, safety_radius = 2;
@@ -143,6 +147,27 @@ act::cinematographer::CinematographerParams<double> act_params(const Options& o)
   p.escape.horizon = o.escape_horizon;
   p.escape.margin = o.escape_margin;
   p.planning = plan_params(o);
+  p.planning_mode = o.planning_mode;
+  auto has = [&](const char* idea) { return std::find(o.ideas.begin(), o.ideas.end(), idea) != o.ideas.end(); };
+  p.reachable.arrival = has("arrival");
+  p.reachable.sign = has("sign");
+  p.reachable.hysteresis = has("hysteresis");
+  p.reachable.minimal_time = has("minimal-time") || has("minimal-time-any");
+  p.reachable.minimal_time_below_t0 = has("minimal-time-any");
+  p.reachable.elevation = has("elevation");
+  p.reachable.window = has("window");
+  p.reachable.window_tau = o.window_tau;
+  p.reachable.carrot = has("carrot");
+  p.reachable.step = has("step");
+  p.reachable.near_margin = o.near_margin;
+  p.reachable.elevation_step = o.elevation_step_deg * kDeg;
+  p.reachable.commit = has("commit");
+  p.reachable.commit_follow = o.commit_follow_deg * kDeg;
+  p.reachable.commit_margin = o.commit_margin;
+  p.reachable.step_angle = o.step_angle_deg * kDeg;
+  p.reachable.carrot_distance = o.carrot_distance;
+  p.reachable.arrival_horizon = o.arrival_horizon;
+  p.reachable.gate_release = o.gate_release;
   // --heading face-subject: ACT's yaw to the subject's bearing on the yaw's own time (the
   // body-fixed stereo rig keeps facing the subject), whatever --yaw-timing says for Active Track.
   if (o.heading == act::cinematographer::Heading::face_subject) p.planning.yaw_timing = act::planning::YawTiming::own;
@@ -210,7 +235,8 @@ void check_combinations(const Options& o) {
       {"InitialPose::height_m", "--start-height"}, {"InitialPose::bearing_deg", "--start-bearing"},
       {"SimParams::tracking", "--lag"}, {"occlusion_weight", "--group-occlusion-weight"},
       {"move_weight", "--group-move-weight"}, {"switch_ratio", "--group-switch"}, {"max_step", "--group-max-step"},
-      {"frame_margin", "--group-margin"}};
+      {"frame_margin", "--group-margin"}, {"reachable.gate_release", "--gate-release"},
+      {"reachable.arrival_horizon", "--arrival-horizon"}};
   try {
     const auto p = act_params(o);
     act::cinematographer::Cinematographer<double> check(p, refiner_params(o));
@@ -616,6 +642,41 @@ int main(int argc, char** argv) {
              "ACT's body yaw: paper (to the viewpoint's yaw over the segment's time) or face-subject (to the subject's bearing "
              "over the yaw's own time: the body-fixed stereo rig keeps the subject in view).")
       ->group(g_vp);
+  add_choice(app, "--planning-mode", o.planning_mode,
+             {{"paper", act::cinematographer::PlanningMode::paper}, {"reachable", act::cinematographer::PlanningMode::reachable}},
+             "ACT's camera planning: paper (Sec. IV: the view of the pose one frame ahead, gate and side per frame, 1.2x "
+             "stretches) or reachable (act's: the view the drone can reach, act/cinematographer/planning_mode.hpp).")
+      ->group(g_vp);
+  app.add_option("--ideas", o.ideas, "With --planning-mode reachable: its ideas to use, comma-separated, from arrival, sign, "
+                                     "hysteresis, minimal-time, elevation, carrot, window ('none' for none; the default is "
+                                     "what measured a gain on both sets, docs/results.md).")
+      ->delimiter(',')->check(act::apps::one_of({"arrival", "sign", "hysteresis", "minimal-time", "elevation", "window", "carrot", "step", "commit", "minimal-time-any", "none"}))
+      ->capture_default_str()->group(g_vp);
+  app.add_option("--carrot-distance", o.carrot_distance, "Reachable mode (carrot): distance (m) along the way to the view "
+                                                         "that each segment goes (at least the braking distance).")
+      ->check(finite_range(0.05, 100, "m"))->capture_default_str()->group(g_vp);
+  app.add_option("--step-angle", o.step_angle_deg, "Reachable mode (step): largest turn (deg) around the subject of the "
+                                                   "step toward a view out of reach.")
+      ->check(finite_range(1, 180, "deg"))->capture_default_str()->group(g_vp);
+  app.add_option("--commit-follow", o.commit_follow_deg, "Reachable mode (commit): a new view within this angle (deg) of "
+                                                         "the committed one is followed at once.")
+      ->check(finite_range(1, 89, "deg"))->capture_default_str()->group(g_vp);
+  app.add_option("--commit-margin", o.commit_margin, "Reachable mode (commit): share of the recent frames (window-tau) by "
+                                                     "which a farther new view must beat the committed one.")
+      ->check(finite_range(0, 0.99))->capture_default_str()->group(g_vp);
+  app.add_option("--near-margin", o.near_margin, "Reachable mode: nearer than r_s + escape margin + this (m) the step and "
+                                                 "carrot give way to the paper's retreat (0: never).")
+      ->check(finite_range(0, 100, "m"))->capture_default_str()->group(g_vp);
+  app.add_option("--elevation-step", o.elevation_step_deg, "Reachable mode (elevation): largest change (deg) of a retreat's "
+                                                            "elevation toward the view's (180: all the way).")
+      ->check(finite_range(1, 180, "deg"))->capture_default_str()->group(g_vp);
+  app.add_option("--window-tau", o.window_tau, "Reachable mode (window): time constant of the best-view window (s).")
+      ->check(finite_range(0.01, 100, "s"))->capture_default_str()->group(g_vp);
+  app.add_option("--arrival-horizon", o.arrival_horizon, "Reachable mode (arrival): longest lead of the subject centre (s).")
+      ->check(finite_range(0.01, 10, "s"))->capture_default_str()->group(g_vp);
+  app.add_option("--gate-release", o.gate_release, "Reachable mode (hysteresis): epsilon above which a held view is released "
+                                                   "(>= --gate).")
+      ->check(finite_range(1, 1000))->capture_default_str()->group(g_vp);
   app.add_option("--escape-horizon", o.escape_horizon, "Look-ahead horizon of --escape (s).")
       ->check(finite_range(0.1, 10, "s"))->capture_default_str()->group(g_vp);
   app.add_option("--escape-margin", o.escape_margin, "Margin over r_s that --escape keeps (m).")
