@@ -140,6 +140,25 @@ class EscapePlanner {
     if (!(limits.max_speed > S(0)) || !(limits.max_acceleration > S(0)))
       throw InvalidParameter("limits", "max_speed and max_acceleration must be > 0");
     if (!std::isfinite(min_z)) throw InvalidParameter("min_z", "must be finite");
+    // The deferred search's tables (forecast.hpp, detail::RestResponses): per duration, the
+    // responses to the displacement and to the start's velocity, acceleration and jerk
+    // (closed_form.hpp's cubics with one unit input each) at the forecast's sample times.
+    tables_ = p_.samples <= detail::ForecastGrid<S>::kMaxSamples;
+    if (tables_) {
+      std::array<S, detail::RestResponses<S>::K> t{};
+      for (int k = 0; k <= p_.samples; ++k) t[k] = p_.horizon * S(k) / S(p_.samples);
+      for (int ti = 0; ti < kDurations; ++ti) {
+        const S T = S(kT[ti]);
+        const Eigen::Matrix<S, 4, 1> powers(S(1), T, T * T, T * T * T);
+        std::array<Polynomial<S, 7>, 4> resp;
+        for (int q = 0; q < 4; ++q) {
+          const Eigen::Matrix<S, 8, 1> c =
+              MinSnapFamily<S>::cubics(S(0), S(q == 1), S(q == 2), S(q == 3), S(q == 0), EndCondition::rest) * powers;
+          for (int j = 0; j < 8; ++j) resp[q].c[j] = c[j];
+        }
+        resp_[ti].set(T, resp, t, p_.samples);
+      }
+    }
   }
   /// The old argument order (params, limits, certify_depth): a compile error, not a 20 m floor.
   EscapePlanner(const EscapeParams<S>&, const DynamicLimits<S>&, int) = delete;
@@ -278,12 +297,12 @@ class EscapePlanner {
       }
       return false;
     };
-    auto wins = [&](const Candidate& c, const ClearanceForecast<S>& f) {
-      return f.minimum >= wanted ? (!best_reaches || c.len < best_len) : (!best_reaches && f.better_than(best_clear));
+    auto wins = [&](S len, const ClearanceForecast<S>& f) {
+      return f.minimum >= wanted ? (!best_reaches || len < best_len) : (!best_reaches && f.better_than(best_clear));
     };
     auto quick_loss = [&](const Candidate& c) {  // a loss before the floor check is a loss there too
       if (c.down) {
-        return !wins(c, gridded ? detail::grid_clearance(c.seg, c.end, grid, 4)
+        return !wins(c.len, gridded ? detail::grid_clearance(c.seg, c.end, grid, 4)
                                 : predicted_clearance(c.seg, S(0), subjects, p_.horizon, p_.samples, 4));
       }
       S U2 = c.last2;
@@ -307,7 +326,7 @@ class EscapePlanner {
       c.clear.minimum = std::sqrt(std::min(U2, c.last2));
       c.clear.final = std::sqrt(c.last2);
       c.at = at;
-      return wins(c, c.clear) ? k_pass : k_lose;
+      return wins(c.len, c.clear) ? k_pass : k_lose;
     };
     // Certifies the clearance c claims over its own duration (which may outlast the horizon):
     // the sampled minimum over [0, T], never more than asked, with 5 % slack; then c is the best.
@@ -357,7 +376,20 @@ class EscapePlanner {
       }
       return r;
     }();
-    // The best-so-far state the ranking compares with (restored by the deferred verification).
+    auto direction = [&](int d) {
+      if (d >= kAzimuths * kElevations) return Vec3<S>(Vec3<S>::UnitZ());
+      const int ia = d / kElevations, ie = d % kElevations;
+      return Vec3<S>(trig.cel[ie] * (trig.caz[ia] * away + trig.saz[ia] * side) + trig.sel[ie] * Vec3<S>::UnitZ());
+    };
+    // Rest-to-rest length at the limits, plus what the current velocity along u carries.
+    auto length = [&](const Vec3<S>& u, S T) {
+      S L = p_.length_fraction * std::min(lim_.max_acceleration * T * T / S(7.513), lim_.max_speed * T / S(2.1875)) +
+            std::max(S(0), start.velocity.dot(u)) * T * S(0.5);
+      if (u.z() > S(0)) L = std::min(L, p_.max_climb / u.z());
+      if (u.z() < S(0)) L = std::min(L, std::max(S(0), (start.position.z() - min_z_) / -u.z()));
+      return L;
+    };
+    // The best-so-far state the ranking compares with (the deferred search sets it per winner).
     struct Best {
       bool reaches = false;
       ClearanceForecast<S> clear;
@@ -370,45 +402,14 @@ class EscapePlanner {
       best_len = b.len;
       best_at = b.at;
     };
-    // Deferred verification (EscapeSearch::deferred): a forecast winner without a sampled
-    // dynamics witness becomes the best at once; only the last one is certified.
-    struct Winner {
-      S len = S(0), T = S(0);
-      int ti = 0;
-      Vec3<S> u = Vec3<S>::Zero();
-      ClearanceForecast<S> clear;
-      int at = 0;
-    };
-    Winner top;
-    int n_won = 0;
-    auto push = [&](const Candidate& c, const Vec3<S>& u) {
-      top = Winner{c.len, c.T, c.ti, u, c.clear, c.at};
-      ++n_won;
-      set_best(Best{c.clear.minimum >= wanted, c.clear, c.len, c.at});
-    };
-    // A sampled speed or acceleration witness (x, y, z only): check_dynamics fails on it first,
-    // so dynamics() is false whatever the heading.
-    const bool limited = std::isfinite(lim_.max_speed) && std::isfinite(lim_.max_acceleration);
-    auto clearly_infeasible = [&](const Candidate& c) {  // check_dynamics' own first step
-      return limited && !sampled_violation(c.seg, lim_).ok();
-    };
-    auto surely_infeasible = [&](const Candidate& c) {
-      return limited && (!sampled_violation(c.seg, lim_).ok() || detail::dense_violation(c.seg, lim_));
-    };
-    auto scan = [&](bool deferred) {
+    // The sequential search (EscapeSearch::sequential, the reference): each forecast winner is
+    // certified before it becomes the best.
+    auto scan = [&] {
       for (int d = 0; d < n_dir; ++d) {
-      Vec3<S> u = Vec3<S>::UnitZ();
-        if (d < kAzimuths * kElevations) {
-          const int ia = d / kElevations, ie = d % kElevations;
-          u = trig.cel[ie] * (trig.caz[ia] * away + trig.saz[ia] * side) + trig.sel[ie] * Vec3<S>::UnitZ();
-        }
+        const Vec3<S> u = direction(d);
         for (int ti = 0; ti < kDurations; ++ti) {
           const S T = S(kT[ti]);
-          // Rest-to-rest length at the limits, plus what the current velocity along u carries.
-          S L = p_.length_fraction * std::min(lim_.max_acceleration * T * T / S(7.513), lim_.max_speed * T / S(2.1875)) +
-                std::max(S(0), start.velocity.dot(u)) * T * S(0.5);
-          if (u.z() > S(0)) L = std::min(L, p_.max_climb / u.z());
-          if (u.z() < S(0)) L = std::min(L, std::max(S(0), (start.position.z() - min_z_) / -u.z()));
+          const S L = length(u, T);
           // Once a candidate reaches `wanted`, only shorter moves can win: L grows with T, so
           // this direction's longer durations cannot (the pruning keeps unsafe frames cheap).
           if (best_reaches && L >= best_len) break;
@@ -424,25 +425,6 @@ class EscapePlanner {
           if (quick_loss(c0)) continue;  // the search stops at c0 here
           const S L1 = L * S(0.6);
           const bool has1 = L1 > S(1e-3);
-          if (deferred) {  // the forecast and the sampled dynamics only (see verify below)
-            int r0 = -1;
-            if (!clearly_infeasible(c0)) {
-              r0 = full_pass(c0);
-              if (r0 == k_lose) continue;
-              if (r0 == k_pass && !detail::dense_violation(c0.seg, lim_)) {
-                push(c0, u);
-                continue;
-              }
-            }
-            if (!has1) continue;  // infeasible, or k_floor_down: a shorter one may do
-            Candidate c1;
-            build(c1, L1, T, ti, u);
-            if (quick_loss(c1) || surely_infeasible(c1)) continue;
-            if (r0 < 0) r0 = full_pass(c0);
-            if (r0 == k_lose) continue;  // c0 lost: the search would have stopped before c1
-            if (full_pass(c1) == k_pass) push(c1, u);
-            continue;
-          }
           int r0 = -1;  // full_pass of c0 (-1: not computed)
           if (dynamics(c0)) {
             r0 = full_pass(c0);
@@ -462,35 +444,240 @@ class EscapePlanner {
         }
       }
     };
-    // The last winner: its certified dynamics (facing, else keeping the heading) and the
-    // clearance it claims. If it passes, it is the answer (what the sequential search answers
-    // when every earlier winner passes too; otherwise at least as good by the ranking, since it
-    // beat every candidate after the one that would have failed). If not, the sequential
-    // search decides.
-    auto reset_search = [&] {
-      any = false;
-      n_won = 0;
-      set_best(Best{false, ClearanceForecast<S>{-std::numeric_limits<S>::infinity(), -std::numeric_limits<S>::infinity()},
-                    S(0), -1});
+    // EscapeSearch::deferred: the same candidates in the same order and the same decisions,
+    // computed on the tables of detail::RestStart (every candidate is linear in its
+    // displacement: a forecast sample is three multiply-adds, a dynamics witness sample six),
+    // with the certificates deferred to the last winner:
+    //   - the forecast decisions (wins, the stride-4 forecast of a downward candidate) are
+    //     those of the exact Horner sums: the tables are within `eps` of them (a bound on the
+    //     rounding of both, five orders above it), each comparison is decided on the tables
+    //     when it holds by more than that, else on the exact sums of both candidates;
+    //   - the floor: certified on the tables' Bernstein coefficients when they clear it by
+    //     more than that, else above_floor() of the exact segment;
+    //   - a forecast winner becomes the best at once unless a sampled witness on the tables
+    //     (sampled_violation's, then dense_violation's samples) shows its dynamics fail;
+    //   - the last winner is certified (its exact segment: dynamics facing the subject or
+    //     keeping the heading, the floor, the clearance it claims); if it fails, the
+    //     sequential search decides.
+    // The same answer as the sequential search whenever every forecast winner would have
+    // passed its certificates (up to a witness decided within rounding of its limit).
+    const bool limited = std::isfinite(lim_.max_speed) && std::isfinite(lim_.max_acceleration);
+    using Rest = detail::RestStart<S, N>;
+    struct Lin {  // a candidate on the tables
+      S len, T;
+      int ti;
+      Vec3<S> u, d;
+      bool down;
+      S last2;      // the final sample (tables)
+      bool full;    // `clear` computed (tables, or exact)
+      bool exact;   // `clear` is the exact forecast
+      int at;       // the sample where it comes closest
+      ClearanceForecast<S> clear;
     };
-    auto verify = [&]() {
-      if (n_won == 0) return true;  // no forecast winner at all: none feasible, as the sequential search
+    auto deferred = [&](Lin& top) -> int {  // the number of forecast winners; `top` the last
+      std::array<Rest, kDurations> rest;
+      std::array<Bernstein<S, 7>, kDurations> zb;  // zero displacement z - min_z, Bernstein
+      for (int ti = 0; ti < kDurations; ++ti) {
+        rest[ti].set(resp_[ti], start, grid);
+        zb[ti] = to_bernstein<S, 7>(fam.at(S(kT[ti])).axis(axis_z));  // fam still at zero displacement
+        for (auto& b : zb[ti]) b -= min_z_;
+      }
+      S eps;
+      {
+        const S Tm = S(kT[kDurations - 1]);
+        const S Lm = std::min(lim_.max_acceleration * Tm * Tm / S(7.513), lim_.max_speed * Tm / S(2.1875)) +
+                     start.velocity.norm() * Tm * S(0.5);
+        S scale = start.position.cwiseAbs().maxCoeff() +
+                  S(300) * (Lm + (start.velocity.cwiseAbs().maxCoeff() +
+                                  (start.acceleration.cwiseAbs().maxCoeff() + start.jerk.cwiseAbs().maxCoeff() * Tm) * Tm) *
+                                     Tm);
+        S sub = S(0);
+        for (int i = 0; i < subjects.size(); ++i)
+          sub = std::max(sub, subjects[i].position.cwiseAbs().maxCoeff() +
+                                  (subjects[i].velocity.cwiseAbs().maxCoeff() +
+                                   subjects[i].acceleration.cwiseAbs().maxCoeff() * p_.horizon) * p_.horizon);
+        eps = S(1e-11) * (S(1) + scale + sub);
+      }
+      const S tie = ClearanceForecast<S>::tie;
+      bool best_exact = true;  // best_clear is exact (or the initial -inf)
+      int won = 0;
+      // Three-valued comparisons of values known to within ea and eb: 1 surely, 0 surely not,
+      // -1 too close to call.
+      auto gt = [](S a, S ea, S b, S eb) { return a - ea > b + eb ? 1 : (a + ea < b - eb ? 0 : -1); };
+      auto and3 = [](int x, int y) { return x == 0 || y == 0 ? 0 : (x == 1 && y == 1 ? 1 : -1); };
+      auto or3 = [](int x, int y) { return x == 1 || y == 1 ? 1 : (x == 0 && y == 0 ? 0 : -1); };
+      auto eb = [&] { return best_exact ? S(0) : eps; };
+      auto wins3 = [&](S len, const ClearanceForecast<S>& f, S ef) {  // wins() on values within ef
+        const int reach = gt(f.minimum, ef, wanted, S(0));
+        const int shorter = !best_reaches || len < best_len;
+        const int better = best_reaches ? 0
+                                        : or3(gt(f.minimum, ef, best_clear.minimum + tie, eb()),
+                                              and3(gt(f.minimum, ef, best_clear.minimum - tie, eb()),
+                                                   gt(f.final, ef, best_clear.final, eb())));
+        if (reach >= 0) return reach ? shorter : better;
+        return shorter == better ? better : -1;
+      };
+      auto make = [&](Lin& c, S len, int ti, const Vec3<S>& u) {
+        c.len = len;
+        c.T = S(kT[ti]);
+        c.ti = ti;
+        c.u = u;
+        c.d = (start.position + len * u) - start.position;
+        c.down = u.z() < S(0);
+        c.last2 = rest[ti].sample2(resp_[ti], c.d, p_.samples);
+        c.full = c.exact = false;
+        c.at = p_.samples;
+        ++out.candidates;
+      };
+      auto exact_segment = [&](const Lin& c) {
+        fam.retarget_position(start, start.position + c.len * c.u);
+        return fam.at(c.T);
+      };
+      auto exactify = [&](Lin& c) {  // the forecast of full_pass (the same numbers)
+        if (c.exact) return;
+        const MinSnapSegment<S> seg = exact_segment(c);
+        if (tau_of[c.ti][0] < S(0))
+          for (int k = 0; k <= grid.samples; ++k) tau_of[c.ti][k] = std::min((S(0) + grid.t[k]) / c.T, S(1));
+        std::array<S, detail::ForecastGrid<S>::kMaxSamples + 1> d2;
+        detail::grid_all2(seg, tau_of[c.ti], grid, d2);
+        S m2 = std::numeric_limits<S>::infinity();
+        for (int k = 0; k <= p_.samples; ++k) m2 = std::min(m2, d2[k]);
+        c.clear.minimum = std::sqrt(m2);
+        c.clear.final = std::sqrt(d2[p_.samples]);
+        c.full = c.exact = true;
+      };
+      auto exact_best = [&] {
+        if (best_exact) return;
+        exactify(top);
+        best_clear = top.clear;
+        best_exact = true;
+      };
+      auto tables_full = [&](Lin& c) {
+        if (c.full) return;
+        std::array<S, detail::ForecastGrid<S>::kMaxSamples + 1> d2;
+        rest[c.ti].all2(resp_[c.ti], c.d, d2);
+        S m2 = d2[0];
+        int at = 0;
+        for (int k = 1; k <= p_.samples; ++k)
+          if (d2[k] < m2) m2 = d2[k], at = k;
+        c.clear.minimum = std::sqrt(m2);
+        c.clear.final = std::sqrt(c.last2);
+        c.at = at;
+        c.full = true;
+      };
+      auto wins_full = [&](Lin& c) {
+        tables_full(c);
+        const int w = wins3(c.len, c.clear, c.exact ? S(0) : eps);
+        if (w >= 0) return w == 1;
+        exactify(c);
+        exact_best();
+        return wins(c.len, c.clear);
+      };
+      auto wins4 = [&](Lin& c) {  // wins() on the stride-4 forecast (quick_loss of a downward candidate)
+        S m2 = std::numeric_limits<S>::infinity(), last2 = m2;
+        for (int k = 0;; k = std::min(k + 4, p_.samples)) {
+          last2 = k == p_.samples ? c.last2 : rest[c.ti].sample2(resp_[c.ti], c.d, k);
+          m2 = std::min(m2, last2);
+          if (k == p_.samples) break;
+        }
+        const ClearanceForecast<S> f{std::sqrt(m2), std::sqrt(last2)};
+        const int w = wins3(c.len, f, eps);
+        if (w >= 0) return w == 1;
+        const MinSnapSegment<S> seg = exact_segment(c);
+        exact_best();
+        return wins(c.len, detail::grid_clearance(seg, detail::end_point(seg), grid, 4));
+      };
+      const S d0 = std::sqrt(rest[0].sample2(resp_[0], Vec3<S>::Zero(), 0));  // sample 0: the same for all
+      auto pruned = [&](const Lin& c) {  // quick_loss of an upward or level candidate: surely !wins
+        S U2 = std::min(c.last2, d0 * d0);
+        if (best_at >= 0 && best_at < p_.samples) U2 = std::min(U2, rest[c.ti].sample2(resp_[c.ti], c.d, best_at));
+        const S U = std::sqrt(U2);
+        if (gt(wanted, S(0), U, eps) != 1) return false;  // U may reach `wanted`
+        if (best_reaches) return true;
+        return gt(best_clear.minimum - tie, eb(), U, eps) == 1 ||
+               (gt(best_clear.final, eb(), std::sqrt(c.last2), eps) == 1 && gt(best_clear.minimum + tie, eb(), U, eps) == 1);
+      };
+      auto floor_ok = [&](const Lin& c) {  // above_floor() of c's segment
+        const auto& b = zb[c.ti];
+        bool sure = true;
+        for (int i = 0; i <= 7; ++i) sure = sure && (i < 4 ? b[i] : b[i] + c.d.z()) > S(-1e-9) + eps;
+        return sure || above_floor(exact_segment(c));
+      };
+      auto fails = [&](const Lin& c, bool dense) { return rest[c.ti].witness(resp_[c.ti], c.d, lim_, dense); };
+      auto pass = [&](Lin& c) -> int {  // full_pass
+        if (!floor_ok(c)) return c.down ? k_floor_down : k_lose;
+        return wins_full(c) ? k_pass : k_lose;
+      };
+      auto push = [&](Lin& c) {
+        int reach = gt(c.clear.minimum, c.exact ? S(0) : eps, wanted, S(0));
+        if (reach < 0) {
+          exactify(c);
+          reach = c.clear.minimum >= wanted;
+        }
+        top = c;
+        best_exact = c.exact;
+        set_best(Best{reach == 1, c.clear, c.len, c.at});
+        ++won;
+      };
+      for (int dir = 0; dir < n_dir; ++dir) {
+        const Vec3<S> u = direction(dir);
+        for (int ti = 0; ti < kDurations; ++ti) {
+          const S L = length(u, S(kT[ti]));
+          if (best_reaches && L >= best_len) break;
+          if (!(L > S(1e-3))) continue;
+          Lin c0;
+          make(c0, L, ti, u);
+          if (c0.down ? !wins4(c0) : pruned(c0)) continue;  // quick_loss
+          const S L1 = L * S(0.6);
+          const bool has1 = L1 > S(1e-3);
+          int r0 = -1;
+          if (!fails(c0, false)) {
+            r0 = pass(c0);
+            if (r0 == k_lose) continue;
+            if (r0 == k_pass && !fails(c0, true)) {
+              push(c0);
+              continue;
+            }
+          }
+          if (!has1) continue;  // infeasible, or k_floor_down: a shorter one may do
+          Lin c1;
+          make(c1, L1, ti, u);
+          if ((c1.down ? !wins4(c1) : pruned(c1)) || fails(c1, false) || fails(c1, true)) continue;
+          if (r0 < 0) r0 = pass(c0);
+          if (r0 == k_lose) continue;  // c0 lost: the search would have stopped before c1
+          if (pass(c1) == k_pass) push(c1);
+        }
+      }
+      return won;
+    };
+    // The last winner, certified on its exact segment (then it is the answer).
+    auto verify = [&](Lin& top) {
       Candidate c;
       build(c, top.len, top.T, top.ti, top.u);
+      if (!above_floor(c.seg)) return false;
+      if (!top.exact) {
+        std::array<S, detail::ForecastGrid<S>::kMaxSamples + 1> d2;
+        if (tau_of[top.ti][0] < S(0))
+          for (int k = 0; k <= grid.samples; ++k) tau_of[top.ti][k] = std::min((S(0) + grid.t[k]) / top.T, S(1));
+        detail::grid_all2(c.seg, tau_of[top.ti], grid, d2);
+        S m2 = std::numeric_limits<S>::infinity();
+        for (int k = 0; k <= p_.samples; ++k) m2 = std::min(m2, d2[k]);
+        top.clear = {std::sqrt(m2), std::sqrt(d2[p_.samples])};
+      }
       c.clear = top.clear;
       c.at = top.at;
       return dynamics(c) && accept(c);
     };
-    if (p_.search == EscapeSearch::sequential) {
-      scan(false);
-    } else {
-      scan(true);
-      if (!verify()) {
-        ++out.fallbacks;
-        reset_search();
-        scan(false);
-      }
+    if (p_.search == EscapeSearch::deferred && gridded && tables_ && limited) {
+      Lin top;
+      if (deferred(top) == 0) return out.status = EscapeStatus::none_feasible;  // as the sequential search
+      if (verify(top)) return out.status = best_reaches ? EscapeStatus::found : EscapeStatus::best_effort;
+      ++out.fallbacks;
+      any = false;
+      set_best(Best{false, ClearanceForecast<S>{-std::numeric_limits<S>::infinity(), -std::numeric_limits<S>::infinity()},
+                    S(0), -1});
     }
+    scan();
     if (!any) return out.status = EscapeStatus::none_feasible;
     return out.status = best_reaches ? EscapeStatus::found : EscapeStatus::best_effort;
   }
@@ -515,6 +702,8 @@ class EscapePlanner {
   DynamicLimits<S> lim_;
   S min_z_ = S(0.3);
   int depth_ = 20;
+  bool tables_ = false;  ///< resp_ is set (samples <= ForecastGrid::kMaxSamples)
+  std::array<detail::RestResponses<S>, kDurations> resp_;
 };
 
 }  // namespace act::planning

@@ -8,7 +8,9 @@
 // for many candidates at once, bit for bit.
 #pragma once
 
+#include <act/planning/feasibility.hpp>
 #include <act/planning/min_snap_segment.hpp>
+#include <act/planning/polynomial.hpp>
 #include <act/planning/subjects.hpp>
 
 #include <algorithm>
@@ -185,6 +187,153 @@ void grid_all2(const MinSnapSegment<S>& seg, const std::array<S, ForecastGrid<S>
                                   (z[k] - s.z()) * (z[k] - s.z()));
     }
 }
+
+/// The rest-end segments from one start state, linear in their displacement (escape.hpp's
+/// candidates). closed_form.hpp's cubics take the target only through pf - p0, so per axis
+///   x(tau) = p0 + d h(tau) + v0 g1(tau) + a0 g2(tau) + j0 g3(tau),   d = pf - p0,
+/// with h = 35 tau^4 - 84 tau^5 + 70 tau^6 - 20 tau^7 and g1..3 the responses (over the
+/// duration T, its powers included) to the start's velocity, acceleration and jerk.
+/// RestResponses tabulates h, g1..3 once per duration at the forecast's sample times and their
+/// first two derivatives in tau at the dynamics witness times (sampled_violation's 6, then
+/// dense_violation's 17); RestStart adds one start state and the subjects' predicted centres;
+/// a candidate's forecast sample is then three multiply-adds per subject, its witnesses six.
+/// The same values as the segment's Horner sums up to rounding, not bit for bit: a caller that
+/// must decide as the exact sums would compares with a margin (RestStart::error) and falls
+/// back to them inside it.
+template <typename S>
+struct RestResponses {
+  static constexpr int K = ForecastGrid<S>::kMaxSamples + 1;
+  static constexpr int kSampled = 6, kDense = 16, kWitness = kSampled + kDense + 1;
+  S T;
+  std::array<S, K> tau, h, g1, g2, g3;  ///< at the forecast's sample times min(t_k / T, 1)
+  /// d/dtau (1) and d2/dtau2 (2) at the witness times.
+  std::array<S, kWitness> wtau, h1, g11, g21, g31, h2, g12, g22, g32;
+  /// d/dtau and d2/dtau2 of h, g1, g2, g3 (monomial, ascending), for any other time.
+  std::array<Polynomial<S, 6>, 4> d1;
+  std::array<Polynomial<S, 5>, 4> d2;
+
+  /// `resp`: h, g1, g2, g3 of the duration T (monomial in tau); `grid_t`: the forecast's sample
+  /// times (ForecastGrid::t), n + 1 of them.
+  void set(S duration, const std::array<Polynomial<S, 7>, 4>& resp, const std::array<S, K>& grid_t, int n) noexcept {
+    T = duration;
+    for (int q = 0; q < 4; ++q) {
+      for (int j = 1; j <= 7; ++j) d1[q].c[j - 1] = S(j) * resp[q].c[j];
+      for (int j = 2; j <= 7; ++j) d2[q].c[j - 2] = S(j * (j - 1)) * resp[q].c[j];
+    }
+    for (int k = 0; k <= n; ++k) {
+      tau[k] = std::min((S(0) + grid_t[k]) / T, S(1));
+      h[k] = resp[0](tau[k]);
+      g1[k] = resp[1](tau[k]);
+      g2[k] = resp[2](tau[k]);
+      g3[k] = resp[3](tau[k]);
+    }
+    for (int m = 0; m < kWitness; ++m) {
+      const S t = m < kSampled ? (S(m) + S(0.5)) / S(kSampled) : S(m - kSampled) / S(kDense);
+      wtau[m] = t;
+      h1[m] = d1[0](t), g11[m] = d1[1](t), g21[m] = d1[2](t), g31[m] = d1[3](t);
+      h2[m] = d2[0](t), g12[m] = d2[1](t), g22[m] = d2[2](t), g32[m] = d2[3](t);
+    }
+  }
+};
+
+/// One start state on RestResponses' tables (see there), against the subjects of a grid.
+template <typename S, int N>
+struct RestStart {
+  static constexpr int K = RestResponses<S>::K, kWitness = RestResponses<S>::kWitness;
+  int samples, subjects;
+  std::array<std::array<std::array<S, K>, 3>, N> r;  ///< [subject][axis][k]: zero displacement minus the subject
+  std::array<std::array<S, kWitness>, 3> v, a;        ///< [axis][m]: zero displacement, d/dtau and d2/dtau2
+  std::array<Vec3<S>, 3> start;                        ///< v0, a0, j0 (vertex refinement)
+
+  void set(const RestResponses<S>& R, const DroneState<S>& s, const ForecastGrid<S>& g) noexcept {
+    samples = g.samples;
+    subjects = std::min(g.subjects, N);
+    start = {s.velocity, s.acceleration, s.jerk};
+    for (int ax = 0; ax < 3; ++ax) {
+      const S p0 = s.position[ax], v0 = s.velocity[ax], a0 = s.acceleration[ax], j0 = s.jerk[ax];
+      for (int i = 0; i < subjects; ++i) {
+        auto& ri = r[static_cast<std::size_t>(i)][ax];
+        const auto& si = g.subject[static_cast<std::size_t>(i)];
+        for (int k = 0; k <= samples; ++k) ri[k] = p0 + v0 * R.g1[k] + a0 * R.g2[k] + j0 * R.g3[k] - si[k][ax];
+      }
+      for (int m = 0; m < kWitness; ++m) {
+        v[ax][m] = v0 * R.g11[m] + a0 * R.g21[m] + j0 * R.g31[m];
+        a[ax][m] = v0 * R.g12[m] + a0 * R.g22[m] + j0 * R.g32[m];
+      }
+    }
+  }
+  /// Squared distance to the nearest subject at sample k of the segment with displacement d.
+  S sample2(const RestResponses<S>& R, const Vec3<S>& d, int k) const noexcept {
+    S best = std::numeric_limits<S>::infinity();
+    for (int i = 0; i < subjects; ++i) {
+      const auto& ri = r[static_cast<std::size_t>(i)];
+      const S x = ri[0][k] + R.h[k] * d.x(), y = ri[1][k] + R.h[k] * d.y(), z = ri[2][k] + R.h[k] * d.z();
+      best = std::min(best, x * x + y * y + z * z);
+    }
+    return best;
+  }
+  /// Every sample at once (vectorises), into d2[0..samples].
+  void all2(const RestResponses<S>& R, const Vec3<S>& d, std::array<S, K>& d2) const noexcept {
+    const int n = samples + 1;
+    for (int i = 0; i < subjects; ++i) {
+      const auto& ri = r[static_cast<std::size_t>(i)];
+      for (int k = 0; k < n; ++k) {
+        const S x = ri[0][k] + R.h[k] * d.x(), y = ri[1][k] + R.h[k] * d.y(), z = ri[2][k] + R.h[k] * d.z();
+        const S v = x * x + y * y + z * z;
+        d2[k] = i == 0 ? v : std::min(d2[k], v);
+      }
+    }
+  }
+  /// sampled_violation (`dense` false) or dense_violation (true) of the segment with
+  /// displacement d: the same samples and the same refinement, on these tables.
+  bool witness(const RestResponses<S>& R, const Vec3<S>& d, const DynamicLimits<S>& lim, bool dense) const noexcept {
+    const S T = R.T;
+    const S v2 = lim.max_speed * lim.max_speed * T * T * (S(1) + kRelativeTolerance<S>);
+    const S a2 = lim.max_acceleration * lim.max_acceleration * T * T * T * T * (S(1) + kRelativeTolerance<S>);
+    constexpr int n = RestResponses<S>::kDense + 1, m0 = RestResponses<S>::kSampled;
+    const int first = dense ? m0 : 0, count = dense ? n : m0;
+    std::array<S, n> sv, sa;
+    for (int m = 0; m < count; ++m) {
+      const int w = first + m;
+      S s1 = S(0), s2 = S(0);
+      for (int ax = 0; ax < 3; ++ax) {
+        const S x = v[ax][w] + R.h1[w] * d[ax], y = a[ax][w] + R.h2[w] * d[ax];
+        s1 += x * x;
+        s2 += y * y;
+      }
+      sv[m] = s1;
+      sa[m] = s2;
+    }
+    int iv = 0, ia = 0;
+    bool over = false;
+    for (int m = 0; m < count; ++m) {
+      over = over || sv[m] > v2 || sa[m] > a2;
+      if (sv[m] > sv[iv]) iv = m;
+      if (sa[m] > sa[ia]) ia = m;
+    }
+    if (over || !dense) return over;
+    auto at = [&](S t) {  // |d/dtau|^2 > v2 or |d2/dtau2|^2 > a2 at t
+      const S r1[4] = {R.d1[0](t), R.d1[1](t), R.d1[2](t), R.d1[3](t)};
+      const S r2[4] = {R.d2[0](t), R.d2[1](t), R.d2[2](t), R.d2[3](t)};
+      S s1 = S(0), s2 = S(0);
+      for (int ax = 0; ax < 3; ++ax) {
+        const S x = d[ax] * r1[0] + start[0][ax] * r1[1] + start[1][ax] * r1[2] + start[2][ax] * r1[3];
+        const S y = d[ax] * r2[0] + start[0][ax] * r2[1] + start[1][ax] * r2[2] + start[2][ax] * r2[3];
+        s1 += x * x;
+        s2 += y * y;
+      }
+      return s1 > v2 || s2 > a2;
+    };
+    auto vertex = [&](const std::array<S, n>& g, int i) {  // as dense_violation's
+      const S ti = S(i) / S(n - 1);
+      if (i <= 0 || i >= n - 1) return ti;
+      const S den = g[i - 1] - S(2) * g[i] + g[i + 1];
+      if (!(den < S(0))) return ti;
+      return std::clamp((S(i) - S(0.5) * (g[i + 1] - g[i - 1]) / den) / S(n - 1), S(0), S(1));
+    };
+    return at(vertex(sv, iv)) || at(vertex(sa, ia));
+  }
+};
 }  // namespace detail
 
 
