@@ -398,6 +398,13 @@ void compare_escapes() {
                 "ratio now/before median %.2f p99 %.2f max %.2f\n",
                 what, q(to, 0.5), q(to, 0.99), q(to, 1.0), q(tn, 0.5), q(tn, 0.99), q(tn, 1.0), q(tn, 0.5) / q(to, 0.5),
                 q(tn, 0.99) / q(to, 0.99), q(tn, 1.0) / q(to, 1.0));
+    const auto paper = summary().find("re-plan: paper policy");  // measured above, the same run
+    if (paper != summary().end() && paper->second.median_ns > 0)
+      std::printf("  against the paper policy's re-plan (median %.2f us, p99 %.2f us): now median %.1fx, p99 %.1fx; before "
+                  "median %.1fx, p99 %.1fx\n",
+                  paper->second.median_ns * 1e-3, paper->second.p99_ns * 1e-3, q(tn, 0.5) * 1e3 / paper->second.median_ns,
+                  q(tn, 0.99) * 1e3 / paper->second.p99_ns, q(to, 0.5) * 1e3 / paper->second.median_ns,
+                  q(to, 0.99) * 1e3 / paper->second.p99_ns);
   };
   if (!frames.empty())
     per_frame(

@@ -232,6 +232,79 @@ int main() {
     ACT_CHECK(found > n / 2);     // most situations have a way out
     ACT_CHECK(none < n / 20);     // and almost all have some certified segment
   }
+  // The deferred search's tables (forecast.hpp, RestResponses / RestStart) against the exact
+  // Horner sums of the same segments: random moving starts, one or two subjects, candidates at
+  // the limits (the escape's lengths) in random directions. The forecast distances and the
+  // floor's Bernstein coefficients stay far inside the margin the search decides with
+  // (RestStart::error), and the dynamics witnesses agree with sampled_violation and
+  // dense_violation of the exact segment.
+  {
+    std::mt19937 rng(515);
+    std::uniform_real_distribution<double> u(-1, 1);
+    constexpr int K = pl::detail::RestResponses<double>::K;
+    const double kT[] = {0.6, 0.9, 1.3, 1.6, 2.0, 2.5, 3.0};
+    std::array<pl::detail::RestResponses<double>, 7> R;
+    std::array<double, K> t{};
+    for (int k = 0; k <= p.samples; ++k) t[k] = p.horizon * k / p.samples;
+    for (int i = 0; i < 7; ++i) R[i].set(kT[i], t, p.samples);
+    double worst = 0, worst_bern = 0;  // largest gap / margin
+    long witness_differ = 0, sampled_over = 0, dense_over = 0, n = 0;
+    for (int i = 0; i < 2000; ++i) {
+      pl::DroneState<double> d;
+      d.position = Vec3(10 * u(rng), 10 * u(rng), 1.5 + 1.2 * u(rng));
+      d.velocity = Vec3(u(rng), u(rng), u(rng)).normalized() * (0.9 * lim.max_speed * std::abs(u(rng)));
+      d.acceleration = Vec3(u(rng), u(rng), u(rng)).normalized() * (0.8 * lim.max_acceleration * std::abs(u(rng)));
+      d.jerk = Vec3(u(rng), u(rng), u(rng)) * 3;
+      pl::SubjectSet<double, 2> subjects;
+      for (int j = 0; j < 1 + i % 2; ++j) {
+        pl::SubjectPrediction<double> s;
+        s.position = d.position + Vec3(6 * u(rng), 6 * u(rng), 0);
+        s.position.z() = 1.0;
+        s.velocity = Vec3(u(rng), u(rng), 0).normalized() * (5 * std::abs(u(rng)));
+        s.acceleration = Vec3(u(rng), u(rng), 0);
+        subjects.push(s);
+      }
+      pl::detail::ForecastGrid<double> grid;
+      grid.set(subjects, p.horizon, p.samples);
+      const double Tm = 3.0, Lm = std::min(lim.max_acceleration * Tm * Tm / 7.513, lim.max_speed * Tm / 2.1875) +
+                                     d.velocity.norm() * Tm * 0.5;
+      const double eps = pl::detail::RestStart<double, 2>::error(d, subjects, p.horizon, Lm, Tm);
+      for (int ti = 0; ti < 7; ++ti) {
+        pl::detail::RestStart<double, 2> rest;
+        rest.set(R[ti], d, grid);
+        const double T = kT[ti];
+        const auto z0 = act::planning::to_bernstein<double, 7>(pl::MinSnapFamily<double>(d, d.position, 0.0).at(T).axis(2));
+        const Vec3 dir = Vec3(u(rng), u(rng), u(rng)).normalized();
+        const double L = (i % 3 == 0 ? 0.6 : 1.0) *
+                         (std::min(lim.max_acceleration * T * T / 7.513, lim.max_speed * T / 2.1875) +
+                          std::max(0.0, d.velocity.dot(dir)) * T * 0.5);
+        const Vec3 disp = (d.position + L * dir) - d.position;
+        const pl::MinSnapSegment<double> seg = pl::MinSnapFamily<double>(d, d.position + L * dir, 0.0).at(T);
+        const Vec3 end = pl::detail::end_point(seg);
+        std::array<double, K> d2;
+        rest.all2(R[ti], disp, d2);
+        for (int k = 0; k <= p.samples; ++k) {
+          const double exact = std::sqrt(pl::detail::grid_sample2(seg, end, grid, k));
+          worst = std::max({worst, std::abs(std::sqrt(d2[k]) - exact) / eps,
+                            std::abs(std::sqrt(rest.sample2(R[ti], disp, k)) - exact) / eps});
+        }
+        const auto zb = act::planning::to_bernstein<double, 7>(seg.axis(2));
+        for (int b = 0; b <= 7; ++b) worst_bern = std::max(worst_bern, std::abs(z0[b] + (b >= 4 ? disp.z() : 0.0) - zb[b]) / eps);
+        const bool s_exact = !pl::sampled_violation(seg, lim).ok(), d_exact = pl::detail::dense_violation(seg, lim);
+        witness_differ += (rest.witness(R[ti], disp, lim, false) != s_exact) + (rest.witness(R[ti], disp, lim, true) != d_exact);
+        sampled_over += s_exact;
+        dense_over += d_exact;
+        ++n;
+      }
+    }
+    std::printf("tables vs exact sums, %ld candidates: largest forecast gap %.2e of the margin, Bernstein %.2e; witnesses "
+                "(sampled %ld, dense %ld over the limits) differ in %ld\n",
+                n, worst, worst_bern, sampled_over, dense_over, witness_differ);
+    ACT_CHECK(worst < 1e-3);       // the margin is more than 1000x the gap
+    ACT_CHECK(worst_bern < 1e-3);
+    ACT_CHECK(sampled_over > n / 20 && dense_over > sampled_over);  // the cases include both sides of the limits
+    ACT_CHECK(witness_differ == 0);
+  }
   // MinSnapFamily::retarget (the escape search's per-candidate family) gives the same
   // coefficients as a new family, bit for bit: rest and natural ends, targets on the start's
   // axes (zero moves), yaw across +-pi.

@@ -147,17 +147,7 @@ class EscapePlanner {
     if (tables_) {
       std::array<S, detail::RestResponses<S>::K> t{};
       for (int k = 0; k <= p_.samples; ++k) t[k] = p_.horizon * S(k) / S(p_.samples);
-      for (int ti = 0; ti < kDurations; ++ti) {
-        const S T = S(kT[ti]);
-        const Eigen::Matrix<S, 4, 1> powers(S(1), T, T * T, T * T * T);
-        std::array<Polynomial<S, 7>, 4> resp;
-        for (int q = 0; q < 4; ++q) {
-          const Eigen::Matrix<S, 8, 1> c =
-              MinSnapFamily<S>::cubics(S(0), S(q == 1), S(q == 2), S(q == 3), S(q == 0), EndCondition::rest) * powers;
-          for (int j = 0; j < 8; ++j) resp[q].c[j] = c[j];
-        }
-        resp_[ti].set(T, resp, t, p_.samples);
-      }
+      for (int ti = 0; ti < kDurations; ++ti) resp_[ti].set(S(kT[ti]), t, p_.samples);
     }
   }
   /// The old argument order (params, limits, certify_depth): a compile error, not a 20 m floor.
@@ -482,22 +472,11 @@ class EscapePlanner {
         zb[ti] = to_bernstein<S, 7>(fam.at(S(kT[ti])).axis(axis_z));  // fam still at zero displacement
         for (auto& b : zb[ti]) b -= min_z_;
       }
-      S eps;
-      {
-        const S Tm = S(kT[kDurations - 1]);
-        const S Lm = std::min(lim_.max_acceleration * Tm * Tm / S(7.513), lim_.max_speed * Tm / S(2.1875)) +
-                     start.velocity.norm() * Tm * S(0.5);
-        S scale = start.position.cwiseAbs().maxCoeff() +
-                  S(300) * (Lm + (start.velocity.cwiseAbs().maxCoeff() +
-                                  (start.acceleration.cwiseAbs().maxCoeff() + start.jerk.cwiseAbs().maxCoeff() * Tm) * Tm) *
-                                     Tm);
-        S sub = S(0);
-        for (int i = 0; i < subjects.size(); ++i)
-          sub = std::max(sub, subjects[i].position.cwiseAbs().maxCoeff() +
-                                  (subjects[i].velocity.cwiseAbs().maxCoeff() +
-                                   subjects[i].acceleration.cwiseAbs().maxCoeff() * p_.horizon) * p_.horizon);
-        eps = S(1e-11) * (S(1) + scale + sub);
-      }
+      const S Tm = S(kT[kDurations - 1]);  // the longest candidate: L grows with T
+      const S eps = Rest::error(start, subjects, p_.horizon,
+                                std::min(lim_.max_acceleration * Tm * Tm / S(7.513), lim_.max_speed * Tm / S(2.1875)) +
+                                    start.velocity.norm() * Tm * S(0.5),
+                                Tm);
       const S tie = ClearanceForecast<S>::tie;
       bool best_exact = true;  // best_clear is exact (or the initial -inf)
       int won = 0;

@@ -8,6 +8,7 @@
 // for many candidates at once, bit for bit.
 #pragma once
 
+#include <act/planning/closed_form.hpp>
 #include <act/planning/feasibility.hpp>
 #include <act/planning/min_snap_segment.hpp>
 #include <act/planning/polynomial.hpp>
@@ -212,10 +213,17 @@ struct RestResponses {
   std::array<Polynomial<S, 6>, 4> d1;
   std::array<Polynomial<S, 5>, 4> d2;
 
-  /// `resp`: h, g1, g2, g3 of the duration T (monomial in tau); `grid_t`: the forecast's sample
-  /// times (ForecastGrid::t), n + 1 of them.
-  void set(S duration, const std::array<Polynomial<S, 7>, 4>& resp, const std::array<S, K>& grid_t, int n) noexcept {
+  /// The tables of the duration T for the forecast's sample times `grid_t` (ForecastGrid::t,
+  /// n + 1 of them): h, g1, g2, g3 from closed_form.hpp's cubics with one unit input each.
+  void set(S duration, const std::array<S, K>& grid_t, int n) noexcept {
     T = duration;
+    const Eigen::Matrix<S, 4, 1> powers(S(1), T, T * T, T * T * T);
+    std::array<Polynomial<S, 7>, 4> resp;
+    for (int q = 0; q < 4; ++q) {
+      const Eigen::Matrix<S, 8, 1> c =
+          MinSnapFamily<S>::cubics(S(0), S(q == 1), S(q == 2), S(q == 3), S(q == 0), EndCondition::rest) * powers;
+      for (int j = 0; j < 8; ++j) resp[q].c[j] = c[j];
+    }
     for (int q = 0; q < 4; ++q) {
       for (int j = 1; j <= 7; ++j) d1[q].c[j - 1] = S(j) * resp[q].c[j];
       for (int j = 2; j <= 7; ++j) d2[q].c[j - 2] = S(j * (j - 1)) * resp[q].c[j];
@@ -244,6 +252,27 @@ struct RestStart {
   std::array<std::array<std::array<S, K>, 3>, N> r;  ///< [subject][axis][k]: zero displacement minus the subject
   std::array<std::array<S, kWitness>, 3> v, a;        ///< [axis][m]: zero displacement, d/dtau and d2/dtau2
   std::array<Vec3<S>, 3> start;                        ///< v0, a0, j0 (vertex refinement)
+
+  /// A bound on the difference between these tables and the exact Horner sums (the distance of
+  /// a forecast sample, a Bernstein coefficient of the segment's z) for displacements up to
+  /// `max_len` and durations up to `max_T`: the segment's coefficients are at most ~300x its
+  /// inputs (closed_form.hpp's inverse), their sums round to ~1e-15 of that; this is 1e-11 of
+  /// it (test_planning_escape measures the gap: ~1e-6 of this margin).
+  template <int M>
+  static S error(const DroneState<S>& s, const SubjectSet<S, M>& subjects, S horizon, S max_len, S max_T) noexcept {
+    const S scale = s.position.cwiseAbs().maxCoeff() +
+                    S(300) * (max_len + (s.velocity.cwiseAbs().maxCoeff() +
+                                         (s.acceleration.cwiseAbs().maxCoeff() + s.jerk.cwiseAbs().maxCoeff() * max_T) *
+                                             max_T) *
+                                            max_T);
+    S sub = S(0);
+    for (int i = 0; i < subjects.size(); ++i)
+      sub = std::max(sub, subjects[i].position.cwiseAbs().maxCoeff() +
+                              (subjects[i].velocity.cwiseAbs().maxCoeff() +
+                               subjects[i].acceleration.cwiseAbs().maxCoeff() * horizon) *
+                                  horizon);
+    return S(1e-11) * (S(1) + scale + sub);
+  }
 
   void set(const RestResponses<S>& R, const DroneState<S>& s, const ForecastGrid<S>& g) noexcept {
     samples = g.samples;
