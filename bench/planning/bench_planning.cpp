@@ -364,12 +364,20 @@ void compare_escapes() {
   std::printf("\nescape, before vs now: %d recorded searches + %d random cases: %d identical, %d different but as good, "
               "%d worse\n",
               recorded, n - recorded, identical, better, worse);
-  long fb = 0;
+  long fb = 0, again = 0, fb_random = 0, again_random = 0;
   for (const auto& c : frames) {
     now_loop.plan(c.start, c.subject, c.wanted, w);
     fb += w.fallbacks;
+    again += w.retries > 0;
   }
-  std::printf("deferred search: the sequential search decided %ld of %zu recorded searches\n", fb, frames.size());
+  for (const auto& in : cases()) {
+    now_default.plan(in.start, in.subject, 2.5, w);
+    fb_random += w.fallbacks;
+    again_random += w.retries > 0;
+  }
+  std::printf("deferred search: ran again after a last winner failed its certificate in %ld of %zu recorded searches "
+              "and %ld of %zu random cases; the sequential search decided %ld and %ld of them\n",
+              again, frames.size(), again_random, cases().size(), fb, fb_random);
   // Per-frame cost, best of 9 interleaved runs of each (thread CPU time): robust to the load
   // of a shared machine; the same frames, the same run.
   auto cpu_ns = [] {

@@ -172,7 +172,7 @@ int main() {
   {
     std::mt19937 rng(20261214);
     std::uniform_real_distribution<double> u(-1, 1);
-    int found = 0, best = 0, none = 0, bad = 0, same = 0, as_good = 0, worse = 0, fallbacks = 0;
+    int found = 0, best = 0, none = 0, bad = 0, same = 0, as_good = 0, worse = 0, fallbacks = 0, retried = 0;
     pl::EscapeParams<double> ps = p;
     ps.search = pl::EscapeSearch::sequential;
     const pl::EscapePlanner<double> sequential(ps, lim, kFloor);
@@ -197,6 +197,7 @@ int main() {
       const auto st = planner.plan(d, s, wanted, e);
       const auto sq = sequential.plan(d, s, wanted, q);
       fallbacks += e.fallbacks;
+      retried += e.retries > 0;
       bool identical = st == sq && e.clearance.minimum == q.clearance.minimum && e.clearance.final == q.clearance.final &&
                        e.certified_clearance == q.certified_clearance && e.segment.duration() == q.segment.duration();
       for (int ax = 0; ax < 4 && identical; ++ax)
@@ -222,9 +223,9 @@ int main() {
     }
     const long allocs = act::test::allocations() - a0;
     std::printf("random: %d found, %d best effort, %d none feasible, %d bad, %ld allocations\n", found, best, none, bad, allocs);
-    std::printf("deferred vs sequential search: %d identical, %d different but as good, %d worse (the sequential one "
-                "decided %d)\n",
-                same, as_good, worse, fallbacks);
+    std::printf("deferred vs sequential search: %d identical, %d different but as good, %d worse (ran again after a "
+                "failed last winner %d times, the sequential one decided %d)\n",
+                same, as_good, worse, retried, fallbacks);
     ACT_CHECK(bad == 0);
     ACT_CHECK(worse == 0);
     ACT_CHECK(same >= n * 95 / 100);

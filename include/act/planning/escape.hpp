@@ -120,6 +120,7 @@ struct EscapeOutput {
   Vec3<S> target = Vec3<S>::Zero();     ///< end point of `segment`
   int candidates = 0;                   ///< segments evaluated
   int fallbacks = 0;                    ///< deferred search: 1 when the sequential search had to decide
+  int retries = 0;                      ///< deferred search: runs again after a last winner failed its certificate
 };
 
 /// Chooses the escape segment (see the file comment). Stateless apart from its parameters.
@@ -455,7 +456,7 @@ class EscapePlanner {
     using Rest = detail::RestStart<S, N>;
     struct Lin {  // a candidate on the tables
       S len, T;
-      int ti;
+      int ti, slot, second;  // slot: direction x kDurations + ti; second: the 0.6 L one
       Vec3<S> u, d;
       bool down;
       S last2;      // the final sample (tables)
@@ -464,19 +465,32 @@ class EscapePlanner {
       int at;       // the sample where it comes closest
       ClearanceForecast<S> clear;
     };
-    auto deferred = [&](Lin& top) -> int {  // the number of forecast winners; `top` the last
-      std::array<Rest, kDurations> rest;
-      std::array<Bernstein<S, 7>, kDurations> zb;  // zero displacement z - min_z, Bernstein
+    std::array<Rest, kDurations> rest;           // set below when the deferred search runs
+    std::array<Bernstein<S, 7>, kDurations> zb;  // zero displacement z - min_z, Bernstein
+    S eps = S(0);
+    auto set_tables = [&] {
       for (int ti = 0; ti < kDurations; ++ti) {
         rest[ti].set(resp_[ti], start, grid);
         zb[ti] = to_bernstein<S, 7>(fam.at(S(kT[ti])).axis(axis_z));  // fam still at zero displacement
         for (auto& b : zb[ti]) b -= min_z_;
       }
       const S Tm = S(kT[kDurations - 1]);  // the longest candidate: L grows with T
-      const S eps = Rest::error(start, subjects, p_.horizon,
-                                std::min(lim_.max_acceleration * Tm * Tm / S(7.513), lim_.max_speed * Tm / S(2.1875)) +
-                                    start.velocity.norm() * Tm * S(0.5),
-                                Tm);
+      eps = Rest::error(start, subjects, p_.horizon,
+                        std::min(lim_.max_acceleration * Tm * Tm / S(7.513), lim_.max_speed * Tm / S(2.1875)) +
+                            start.velocity.norm() * Tm * S(0.5),
+                        Tm);
+    };
+    // Candidates whose certificate failed as a last winner: (slot, first or second, dynamics
+    // or clearance), so a search run again treats them as the sequential search does.
+    constexpr int kRetries = 3;
+    std::array<int, kRetries> failed{};
+    int n_failed = 0;
+    auto failure = [&](int slot, int second) {  // -1 none, 0 dynamics, 1 claimed clearance
+      for (int i = 0; i < n_failed; ++i)
+        if (failed[i] / 2 == slot * 2 + second) return failed[i] % 2;
+      return -1;
+    };
+    auto deferred = [&](Lin& top) -> int {  // the number of forecast winners; `top` the last
       const S tie = ClearanceForecast<S>::tie;
       bool best_exact = true;  // best_clear is exact (or the initial -inf)
       int won = 0;
@@ -604,36 +618,42 @@ class EscapePlanner {
           const S L = length(u, S(kT[ti]));
           if (best_reaches && L >= best_len) break;
           if (!(L > S(1e-3))) continue;
+          const int slot = dir * kDurations + ti, f0 = n_failed > 0 ? failure(slot, 0) : -1;
           Lin c0;
           make(c0, L, ti, u);
+          c0.slot = slot;
+          c0.second = 0;
           if (c0.down ? !wins4(c0) : pruned(c0)) continue;  // quick_loss
           const S L1 = L * S(0.6);
           const bool has1 = L1 > S(1e-3);
           int r0 = -1;
-          if (!fails(c0, false)) {
+          if (f0 != 0 && !fails(c0, false)) {  // (a failed dynamics certificate: as a witness)
             r0 = pass(c0);
             if (r0 == k_lose) continue;
             if (r0 == k_pass && !fails(c0, true)) {
-              push(c0);
+              if (f0 < 0) push(c0);  // (its claimed clearance failed: the sequential search stops here)
               continue;
             }
           }
           if (!has1) continue;  // infeasible, or k_floor_down: a shorter one may do
           Lin c1;
           make(c1, L1, ti, u);
+          c1.slot = slot;
+          c1.second = 1;
           if ((c1.down ? !wins4(c1) : pruned(c1)) || fails(c1, false) || fails(c1, true)) continue;
           if (r0 < 0) r0 = pass(c0);
           if (r0 == k_lose) continue;  // c0 lost: the search would have stopped before c1
-          if (pass(c1) == k_pass) push(c1);
+          if (pass(c1) == k_pass && (n_failed == 0 || failure(slot, 1) < 0)) push(c1);
         }
       }
       return won;
     };
-    // The last winner, certified on its exact segment (then it is the answer).
+    // The last winner, certified on its exact segment (then it is the answer): 1; 0 its
+    // dynamics fail, 2 its claimed clearance, -1 the floor (the tables' decision was wrong).
     auto verify = [&](Lin& top) {
       Candidate c;
       build(c, top.len, top.T, top.ti, top.u);
-      if (!above_floor(c.seg)) return false;
+      if (!above_floor(c.seg)) return -1;
       if (!top.exact) {
         std::array<S, detail::ForecastGrid<S>::kMaxSamples + 1> d2;
         if (tau_of[top.ti][0] < S(0))
@@ -645,16 +665,30 @@ class EscapePlanner {
       }
       c.clear = top.clear;
       c.at = top.at;
-      return dynamics(c) && accept(c);
+      if (!dynamics(c)) return 0;
+      return accept(c) ? 1 : 2;
     };
-    if (p_.search == EscapeSearch::deferred && gridded && tables_ && limited) {
-      Lin top;
-      if (deferred(top) == 0) return out.status = EscapeStatus::none_feasible;  // as the sequential search
-      if (verify(top)) return out.status = best_reaches ? EscapeStatus::found : EscapeStatus::best_effort;
-      ++out.fallbacks;
+    auto reset_best = [&] {
       any = false;
       set_best(Best{false, ClearanceForecast<S>{-std::numeric_limits<S>::infinity(), -std::numeric_limits<S>::infinity()},
                     S(0), -1});
+    };
+    if (p_.search == EscapeSearch::deferred && gridded && tables_ && limited) {
+      // A last winner that fails its certificate is marked as the sequential search would
+      // find it (dynamics: the 0.6 L one may follow; claimed clearance: the slot ends) and the
+      // deferred search runs again, up to kRetries times; then the sequential search decides.
+      set_tables();
+      for (;;) {
+        Lin top;
+        if (deferred(top) == 0) return out.status = EscapeStatus::none_feasible;  // as the sequential search
+        const int v = verify(top);
+        if (v == 1) return out.status = best_reaches ? EscapeStatus::found : EscapeStatus::best_effort;
+        reset_best();
+        ++out.retries;
+        if (v < 0 || n_failed == kRetries) break;
+        failed[n_failed++] = (top.slot * 2 + top.second) * 2 + (v == 2);
+      }
+      ++out.fallbacks;
     }
     scan();
     if (!any) return out.status = EscapeStatus::none_feasible;
