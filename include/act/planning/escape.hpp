@@ -25,9 +25,11 @@
 //                          predicts (never more than r_s), so the number it reports is proven.
 // The candidates are a fixed table: no allocation, noexcept, a bounded number of checks
 // (at most directions x durations x 2 certified dynamics checks). The forecast and its ranking
-// are in forecast.hpp. EscapeSearch::deferred (the default) ranks first and certifies the
-// winner last (see EscapePlanner::plan and docs/planning.md); EscapeSearch::sequential
-// certifies every winner in turn (the search before issue 15, the reference).
+// are in forecast.hpp. EscapeSearch::deferred (the default) ranks first, on tables of the
+// candidates' responses (forecast.hpp, detail::RestStart: every candidate is linear in its
+// displacement), deciding every comparison as the exact sums would, and certifies the winner
+// last (see EscapePlanner::plan and docs/planning.md); EscapeSearch::sequential certifies every
+// winner in turn (the search before issue 15, the reference).
 // Several people (subjects.hpp, issue 14): every function also takes a SubjectSet; a plan's
 // distance is then the minimum over the subjects (each with its own predicted motion), the
 // escape maximises that minimum, leaves "away" from the nearest subject and keeps facing the
@@ -54,9 +56,12 @@ enum class EscapeSearch : unsigned char {
   /// Each forecast winner is certified (dynamics, clearance) before it becomes the best: the
   /// search as it was (the reference of the comparison).
   sequential,
-  /// Forecast winners become the best at once; only the last few are certified, newest first,
-  /// and the sequential search decides when none of them passes. The same answer whenever
-  /// every forecast winner would have passed; otherwise one at least as good by the ranking.
+  /// Forecast winners become the best at once (ranked on tables, with the exact decisions);
+  /// only the last one is certified; if it fails, the search runs again knowing it (up to 3
+  /// times), then the sequential search decides. The same answer whenever every forecast winner
+  /// would have passed; otherwise one at least as good by the ranking. With more than
+  /// ForecastGrid::kMaxSamples forecast samples or an unbounded speed or acceleration limit
+  /// (no tables, no witnesses), the sequential search runs instead.
   deferred,
 };
 
