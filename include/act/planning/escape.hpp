@@ -473,8 +473,25 @@ class EscapePlanner {
     std::array<Rest, kDurations> rest;           // set below when the deferred search runs
     std::array<Bernstein<S, 7>, kDurations> zb;  // zero displacement z - min_z, Bernstein
     S eps = S(0);
+    // The yaw rate (d/dtau) of the heading-keeping segment at the witness times, and whether a
+    // sample of it is above the limit (then a candidate passes its dynamics only facing the
+    // subject, see dynamics()).
+    constexpr int kW = detail::RestResponses<S>::kWitness;
+    std::array<std::array<S, kW>, kDurations> yaw0;
+    std::array<bool, kDurations> keep_fails;
+    const bool yaw_limited = std::isfinite(lim_.max_yaw_rate);
+    auto over_yaw = [&](int ti, S dyaw) {  // a witness sample of |yaw'| above wmax T (the certificate's slack)
+      const S l = lim_.max_yaw_rate * S(kT[ti]) * (S(1) + kRelativeTolerance<S>);
+      bool over = false;
+      for (int m = 0; m < kW; ++m) over = over || std::abs(yaw0[ti][m] + dyaw * resp_[ti].h1[m]) > l;
+      return over;
+    };
     auto set_tables = [&] {
       for (int ti = 0; ti < kDurations; ++ti) {
+        const auto& R = resp_[ti];
+        for (int m = 0; m < kW; ++m)
+          yaw0[ti][m] = start.yaw_rate * R.g11[m] + start.yaw_acceleration * R.g21[m] + start.yaw_jerk * R.g31[m];
+        keep_fails[ti] = yaw_limited && over_yaw(ti, S(0));
         rest[ti].set(resp_[ti], start, grid);
         zb[ti] = to_bernstein<S, 7>(fam.at(S(kT[ti])).axis(axis_z));  // fam still at zero displacement
         for (auto& b : zb[ti]) b -= min_z_;
@@ -601,7 +618,16 @@ class EscapePlanner {
         for (int i = 0; i <= 7; ++i) sure = sure && (i < 4 ? b[i] : b[i] + c.d.z()) > S(-1e-9) + eps;
         return sure || above_floor(exact_segment(c));
       };
-      auto fails = [&](const Lin& c, bool dense) { return rest[c.ti].witness(resp_[c.ti], c.d, lim_, dense); };
+      // A witness that dynamics() fails: speed or acceleration (sampled_violation's samples, or
+      // dense_violation's); with `dense`, also the yaw rate both facing the subject and keeping the
+      // heading (the facing yaw as dynamics() computes it).
+      auto fails = [&](const Lin& c, bool dense) {
+        if (rest[c.ti].witness(resp_[c.ti], c.d, lim_, dense)) return true;
+        if (!dense || !keep_fails[c.ti]) return false;
+        const Vec3<S> look = filmed.at(c.T) - (start.position + c.len * c.u);
+        const S facing = look.head(2).norm() > S(1e-6) ? std::atan2(look.y(), look.x()) : start.yaw;
+        return over_yaw(c.ti, (start.yaw + frames::wrap_angle(facing - start.yaw)) - start.yaw);
+      };
       auto pass = [&](Lin& c) -> int {  // full_pass
         if (!floor_ok(c)) return c.down ? k_floor_down : k_lose;
         return wins_full(c) ? k_pass : k_lose;
