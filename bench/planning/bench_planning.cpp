@@ -364,12 +364,20 @@ void compare_escapes() {
   std::printf("\nescape, before vs now: %d recorded searches + %d random cases: %d identical, %d different but as good, "
               "%d worse\n",
               recorded, n - recorded, identical, better, worse);
-  long fb = 0;
+  long fb = 0, again = 0, fb_random = 0, again_random = 0;
   for (const auto& c : frames) {
     now_loop.plan(c.start, c.subject, c.wanted, w);
     fb += w.fallbacks;
+    again += w.retries > 0;
   }
-  std::printf("deferred search: the sequential search decided %ld of %zu recorded searches\n", fb, frames.size());
+  for (const auto& in : cases()) {
+    now_default.plan(in.start, in.subject, 2.5, w);
+    fb_random += w.fallbacks;
+    again_random += w.retries > 0;
+  }
+  std::printf("deferred search: ran again after a last winner failed its certificate in %ld of %zu recorded searches "
+              "and %ld of %zu random cases; the sequential search decided %ld and %ld of them\n",
+              again, frames.size(), again_random, cases().size(), fb, fb_random);
   // Per-frame cost, best of 9 interleaved runs of each (thread CPU time): robust to the load
   // of a shared machine; the same frames, the same run.
   auto cpu_ns = [] {
@@ -398,6 +406,13 @@ void compare_escapes() {
                 "ratio now/before median %.2f p99 %.2f max %.2f\n",
                 what, q(to, 0.5), q(to, 0.99), q(to, 1.0), q(tn, 0.5), q(tn, 0.99), q(tn, 1.0), q(tn, 0.5) / q(to, 0.5),
                 q(tn, 0.99) / q(to, 0.99), q(tn, 1.0) / q(to, 1.0));
+    const auto paper = summary().find("re-plan: paper policy");  // measured above, the same run
+    if (paper != summary().end() && paper->second.median_ns > 0)
+      std::printf("  against the paper policy's re-plan (median %.2f us, p99 %.2f us): now median %.1fx, p99 %.1fx; before "
+                  "median %.1fx, p99 %.1fx\n",
+                  paper->second.median_ns * 1e-3, paper->second.p99_ns * 1e-3, q(tn, 0.5) * 1e3 / paper->second.median_ns,
+                  q(tn, 0.99) * 1e3 / paper->second.p99_ns, q(to, 0.5) * 1e3 / paper->second.median_ns,
+                  q(to, 0.99) * 1e3 / paper->second.p99_ns);
   };
   if (!frames.empty())
     per_frame(
