@@ -343,6 +343,12 @@ ClipResult run_system(const std::string& sys, const act::sim::ClipReplay& clip, 
     gp.view.camera = sp.camera;
     gp.mode = sys == "act-group" ? act::cinematographer::GroupMode::group : act::cinematographer::GroupMode::target;
     gp.target = 0;
+    if (o.perception == Perception::stereo) {
+      // Identity from the tracker, not the clips: both measured skeletons unlabelled, shuffled
+      // per frame (--seed), through SubjectTracker; the filmed person is the one the start faces.
+      act::sim::TrackedGroupActSystem s(gp, refiner_params(o), o.seed);
+      return act::sim::simulate<act::sim::Segment>(clip, s, perception, sp, name, sys, partner);
+    }
     act::sim::GroupActSystem s(gp, refiner_params(o));
     return act::sim::simulate<act::sim::Segment>(clip, s, perception, sp, name, sys, partner);
   }
@@ -823,7 +829,7 @@ int main(int argc, char** argv) {
       fs::create_directories(dir);
       for (const auto& sys : systems) {
         ClipResult r = run_system(sys, clip, name, o, sp, partner.get());
-        act::sim::write_frames_csv(dir / (sys + "_frames.csv"), r.frames, with_partner);
+        act::sim::write_frames_csv(dir / (sys + "_frames.csv"), r.frames, with_partner, r.summary.pair.tracked);
         act::sim::write_path_csv(dir / (sys + "_path.csv"), r.path, with_partner);
         written.add(dir / (sys + "_frames.csv"));
         written.add(dir / (sys + "_path.csv"));
@@ -898,6 +904,18 @@ int main(int argc, char** argv) {
                     pct(P.fraction_both_in_frame).c_str(), P.mean_occlusion, pct(P.fraction_occluded).c_str(),
                     pct(P.group_angles.fraction_within_30()).c_str(), s.min_distance_m, P.min_partner_distance_m,
                     P.frames_lead_within_radius, P.frames_partner_within_radius);
+      }
+      // --perception stereo: act-target and act-group tell the two apart through SubjectTracker.
+      bool any = false;
+      for (const auto& s : summaries) any = any || s.pair.tracked;
+      if (any) {
+        std::printf("\nIdentity (SubjectTracker on the unlabelled, per-frame shuffled skeletons; frames CSV: subject_track_id, "
+                    "partner_track_id, identity_switch): frames where a person's id differs from its first, and whether the "
+                    "filmed person (the one the start faces) is %s\n", sources.front().second.name.c_str());
+        for (const auto& s : summaries)
+          if (s.pair.tracked)
+            std::printf("%-12s %-12s identity_switches %ld  target_is_subject %s\n", s.clip.c_str(), s.system.c_str(),
+                        s.pair.identity_switches, s.pair.target_is_subject ? "yes" : "no");
       }
     }
     if (o.perception == Perception::rendered) {

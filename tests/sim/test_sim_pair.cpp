@@ -7,6 +7,10 @@
 //  * the group mode: both dancers fully in frame on >= 95 % of the frames, and a mutual
 //    occlusion lower than Active Track's and than single-subject ACT's (either variant).
 // The same numbers as `act_sim --clip 60_01 --partner 61_01` (docs/results.md).
+// Identity from the tracker (`--perception stereo`): both measured skeletons with act_sim's stereo
+// noise, unlabelled, in an order shuffled per frame, through the SubjectTracker
+// (TrackedGroupActSystem): no identity switch, the filmed person the lead (the one the start
+// faces), the same flight as with the truth's labels, and the acceptance above still holds.
 #include <act/mocap/load.hpp>
 #include <act/mocap/resample.hpp>
 #include <act/sim/group_systems.hpp>
@@ -108,5 +112,51 @@ int main() {
   ACT_CHECK(group.pair.mean_occlusion < alone_pair.pair.mean_occlusion);
   ACT_CHECK(group.pair.mean_occlusion < target.pair.mean_occlusion);
   ACT_CHECK(group.pair.group_angles.fraction_within_30() > track.pair.group_angles.fraction_within_30());
+
+  // --perception stereo: identity from the tracker (act_sim's seeds: the lead's noise 1, the partner's 2).
+  sim::StereoNoiseParams n1, n2;
+  n1.seed = 1;
+  n2.seed = 2;
+  sim::StereoPerception s1({}, n1), s2({}, n2);
+  const sim::Partner noisy{&follow, &s2};
+  const cine::GroupCinematographer<double, 4>::RefinerParams rp{};
+  for (const cine::GroupMode mode : {cine::GroupMode::target, cine::GroupMode::group}) {
+    cine::GroupCinematographerParams<double> mp;
+    mp.mode = mode;
+    const std::string name = mode == cine::GroupMode::group ? "act-group" : "act-target";
+    sim::GroupActSystem labelled_sys(mp, rp);
+    const auto labelled = sim::simulate<sim::Segment>(lead, labelled_sys, s1, sp, "60_01", name + " labelled", noisy);
+    for (const std::uint64_t seed : {1ULL, 7ULL}) {
+      sim::TrackedGroupActSystem tracked_sys(mp, rp, seed);
+      const auto R = sim::simulate<sim::Segment>(lead, tracked_sys, s1, sp, "60_01", name + " tracked", noisy);
+      const auto& T = R.summary;
+      print(labelled.summary);
+      print(T);
+      long with_ids = 0;  // frames where the tracker gave both dancers an id
+      for (const auto& fr : R.frames) with_ids += fr.pair.subject_track_id >= 0 && fr.pair.partner_track_id >= 0;
+      std::printf("  seed %llu: identity switches %ld, target is the lead %d, both with an id on %ld of %zu frames\n",
+                  static_cast<unsigned long long>(seed), T.pair.identity_switches, int(T.pair.target_is_subject), with_ids,
+                  R.frames.size());
+      if (mode == cine::GroupMode::group) ACT_CHECK(with_ids >= static_cast<long>(0.95 * double(R.frames.size())));
+      ACT_CHECK(T.pair.tracked);
+      ACT_CHECK(T.pair.identity_switches == 0);
+      ACT_CHECK(T.pair.target_is_subject);
+      // Filming the pair both stay in the rig's view: with no switch the tracker hands the
+      // GroupCinematographer what the labels do, the same flight. Filming the lead they leave it
+      // (act-target: ~33 frames without either) and the tracker withholds a returning person until
+      // it has re-identified them (and drops a detection of < 3 joints): a different flight, no switch.
+      if (mode == cine::GroupMode::group)
+        ACT_CHECK(T.min_distance_m == labelled.summary.min_distance_m && T.replans == labelled.summary.replans &&
+                  T.pair.min_partner_distance_m == labelled.summary.pair.min_partner_distance_m &&
+                  T.pair.mean_occlusion == labelled.summary.pair.mean_occlusion);
+      ACT_CHECK(T.min_distance_m >= 2.0 && T.pair.min_partner_distance_m >= 2.0);
+      ACT_CHECK(T.pair.frames_lead_within_radius == 0 && T.pair.frames_partner_within_radius == 0);
+      ACT_CHECK(T.speed_violations == 0 && T.acceleration_violations == 0);
+      if (mode == cine::GroupMode::group) {
+        ACT_CHECK(T.pair.fraction_both_in_frame >= 0.95);
+        ACT_CHECK(T.pair.mean_occlusion < track.pair.mean_occlusion);
+      }
+    }
+  }
   return act::test::finish();
 }

@@ -6,12 +6,21 @@
 //  * PairActiveTrackSystem: the Active Track baseline following the pair's centroid (a
 //    tracker's box around both): it is fed the "pair skeleton", joint by joint the midpoint
 //    of the two people's joints (the one seen when only one is), whose centroid is the pair's.
+//  * TrackedGroupActSystem: GroupActSystem fed by identity from the tracker instead of the
+//    truth's labels: both measured skeletons unlabelled, in an order shuffled per frame
+//    (seeded), through cinematographer::TrackedGroupInput (refinement::SubjectTracker; the
+//    filmed person is the one the drone faces at the start); it reports the ids given to the
+//    truth's subject and partner (IdentityRecord) for the simulator's identity-switch count.
 // ACT aimed at the subject with the partner unknown is the plain ActSystem (systems.hpp): it
 // has no step_pair, so the simulator hands it the subject only.
 #pragma once
 
 #include <act/cinematographer/group.hpp>
+#include <act/cinematographer/tracked_group.hpp>
 #include <act/sim/systems.hpp>
+
+#include <cstdint>
+#include <random>
 
 namespace act::sim {
 
@@ -49,6 +58,11 @@ class GroupActSystem {
     in_.measured[1] = partner;
     return run(t, now);
   }
+  /// A group's frame made by the caller (TrackedGroupActSystem: indices from the tracker).
+  SystemCommand<Segment> step_input(double t, const Core::Input& in, const DroneState& now) {
+    in_ = in;
+    return run(t, now);
+  }
   const Core& core() const noexcept { return core_; }
   const Core::Output& last_output() const noexcept { return out_; }
 
@@ -76,6 +90,61 @@ class GroupActSystem {
   Core core_;
   Core::Input in_;
   Core::Output out_;
+};
+
+/// GroupActSystem with identity from the tracker (see the file comment).
+class TrackedGroupActSystem {
+ public:
+  using Core = GroupActSystem::Core;
+  using Identity = cinematographer::TrackedGroupInput<double, Core::kMaxSubjects>;
+  TrackedGroupActSystem(const Core::Params& p, const Core::RefinerParams& refiner, std::uint64_t shuffle_seed,
+                        const refinement::SubjectTrackerParams& tracker = {})
+      : base_(p, refiner), identity_(tracker), seed_(shuffle_seed), rng_(shuffle_seed) {}
+  const planning::DynamicLimits<double>& limits() const noexcept { return base_.limits(); }
+  void reset(const DroneState& s, double gimbal_pitch) {
+    base_.reset(s, gimbal_pitch);
+    identity_.reset();
+    rng_.seed(seed_);
+    subject_first_ = -1;
+    record_ = IdentityRecord{};
+  }
+  /// The subject alone: one detection, through the tracker all the same.
+  SystemCommand<Segment> step(double t, const SkeletonFrame<double>& measured, const DroneState& now) {
+    det_.clear();
+    det_.push(measured);
+    identity_.update(t, det_, now.position, now.yaw);
+    record_.subject_id = identity_.id_of_detection(0);
+    record_.partner_id = -1;
+    return finish(t, now);
+  }
+  SystemCommand<Segment> step_pair(double t, const SkeletonFrame<double>& subject, const SkeletonFrame<double>& partner,
+                                   const DroneState& now) {
+    const bool swap = (rng_() >> 63) != 0;  // the order perception would give: none in particular
+    det_.clear();
+    det_.push(swap ? partner : subject);
+    det_.push(swap ? subject : partner);
+    identity_.update(t, det_, now.position, now.yaw);
+    record_.subject_id = identity_.id_of_detection(swap ? 1 : 0);
+    record_.partner_id = identity_.id_of_detection(swap ? 0 : 1);
+    return finish(t, now);
+  }
+  IdentityRecord identity() const noexcept { return record_; }
+  const Identity& tracked() const noexcept { return identity_; }
+  const GroupActSystem& group() const noexcept { return base_; }
+
+ private:
+  SystemCommand<Segment> finish(double t, const DroneState& now) {
+    if (subject_first_ < 0) subject_first_ = record_.subject_id;
+    record_.target_is_subject = identity_.id_at(0) >= 0 && identity_.id_at(0) == subject_first_;
+    return base_.step_input(t, identity_.input(), now);
+  }
+  GroupActSystem base_;
+  Identity identity_;
+  Identity::Detections det_;
+  std::uint64_t seed_;
+  std::mt19937_64 rng_;
+  int subject_first_ = -1;
+  IdentityRecord record_;
 };
 
 /// Active Track on the pair's centroid.

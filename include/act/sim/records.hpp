@@ -47,6 +47,13 @@ struct FrameRecord {
     bool both_in_frame = false;             ///< in_frame && partner_in_frame
     double occlusion = kNaN;                ///< mutual occlusion: fraction of both bodies' joints hidden by the other (body_model.hpp)
     double angle_to_group_view_deg = kNaN;  ///< viewing line against the group's best view of the true poses
+    /// Identity (a system that tells people apart itself, System::identity(): act_sim's
+    /// act-target / act-group with --perception stereo, through refinement::SubjectTracker):
+    /// the tracker's id given to the subject's and the partner's detection this frame (-1:
+    /// none: not detected, tentative or dropped), and whether an id differed from the one that
+    /// person got first (an identity switch, judged against the truth only here).
+    int subject_track_id = -1, partner_track_id = -1;
+    bool identity_switch = false;
   } pair;
 };
 
@@ -121,6 +128,11 @@ struct ClipSummary {
     double min_partner_nearest_joint_m = kNaN;
     long frames_lead_within_radius = 0;      ///< camera frames closer than SimParams::pair_radius_m to the subject's centre
     long frames_partner_within_radius = 0;   ///< ... to the partner's centre
+    /// With System::identity() (FrameRecord::Pair's ids): frames with an identity switch, and
+    /// whether the system's filmed person (its slot 0: act_sim's target rule) is the subject.
+    bool tracked = false;
+    long identity_switches = 0;
+    bool target_is_subject = false;
   } pair;
 };
 

@@ -73,6 +73,14 @@ struct Partner {
   PerceptionModel* perception = nullptr;
 };
 
+/// What a system that tracks identities itself says after a step_pair (judged by the simulator
+/// against the truth): the ids its tracker gave this frame to the subject's and the partner's
+/// detections (-1: none), and whether its filmed person (target mode) is the subject.
+struct IdentityRecord {
+  int subject_id = -1, partner_id = -1;
+  bool target_is_subject = false;
+};
+
 namespace detail {
 template <typename System, typename = void>
 struct has_step_pair : std::false_type {};
@@ -80,6 +88,12 @@ template <typename System>
 struct has_step_pair<System, std::void_t<decltype(std::declval<System&>().step_pair(
                                  0.0, std::declval<const SkeletonFrame<double>&>(), std::declval<const SkeletonFrame<double>&>(),
                                  std::declval<const DroneState&>()))>> : std::true_type {};
+/// A system that tells the two people apart itself reports, after each step_pair, an
+/// IdentityRecord (the tracker's ids of the truth's subject and partner, and its filmed person).
+template <typename System, typename = void>
+struct has_identity : std::false_type {};
+template <typename System>
+struct has_identity<System, std::void_t<decltype(std::declval<const System&>().identity())>> : std::true_type {};
 }  // namespace detail
 
 /// Where the drone starts, relative to the subject's first pose: `distance_m` in front of
@@ -200,6 +214,7 @@ ClipResult simulate(const ClipReplay& clip, System& system, PerceptionModel& per
 
   SkeletonFrame<double> measured, truth_at, partner_measured, partner_at;
   if (pair) partner.perception->reset();
+  int first_id[2] = {-1, -1};  // System::identity(): the first tracker id of the subject, the partner
   ClipSummary::Pair& SP = S.pair;
   SP.present = pair;
   long n_both = 0, n_occ = 0, n_occluded = 0;
@@ -365,8 +380,26 @@ ClipResult simulate(const ClipReplay& clip, System& system, PerceptionModel& per
     if (p.replan_from_reference && p.tracking.lag_s > 0) reference(t, start);
     SystemCommand<Plan> cmd;
     if constexpr (detail::has_step_pair<System>::value) {
-      if (pair) cmd = system.step_pair(t, measured, partner_measured, start);
-      else cmd = system.step(t, measured, start);
+      if (pair) {
+        cmd = system.step_pair(t, measured, partner_measured, start);
+        if constexpr (detail::has_identity<System>::value) {
+          const IdentityRecord id = system.identity();
+          FrameRecord::Pair& P = fr.pair;
+          P.subject_track_id = id.subject_id;
+          P.partner_track_id = id.partner_id;
+          // A switch: a person's id differs from the first id that person got.
+          if (first_id[0] < 0) first_id[0] = id.subject_id;
+          if (first_id[1] < 0) first_id[1] = id.partner_id;
+          P.identity_switch = (id.subject_id >= 0 && id.subject_id != first_id[0]) ||
+                              (id.partner_id >= 0 && id.partner_id != first_id[1]) ||
+                              (first_id[0] >= 0 && first_id[0] == first_id[1]);
+          SP.tracked = true;
+          SP.identity_switches += P.identity_switch ? 1 : 0;
+          SP.target_is_subject = id.target_is_subject;
+        }
+      } else {
+        cmd = system.step(t, measured, start);
+      }
     } else {
       cmd = system.step(t, measured, start);
     }

@@ -65,7 +65,10 @@ inline std::string jstr(const std::string& s) {
 }  // namespace detail
 
 /// `partner`: a run with a partner (issue 14): the partner's columns follow the usual ones.
-inline void write_frames_csv(const std::filesystem::path& file, const std::vector<FrameRecord>& frames, bool partner = false) {
+/// `partner`: the pair's columns; `identity` (with partner): the tracker's ids and the switch
+/// flag (FrameRecord::Pair: subject_track_id, partner_track_id, identity_switch), after them.
+inline void write_frames_csv(const std::filesystem::path& file, const std::vector<FrameRecord>& frames, bool partner = false,
+                             bool identity = false) {
   auto os = detail::open_out(file);
   os << "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,ax_mps2,ay_mps2,az_mps2,jerk_mps3,yaw_rad,gimbal_pitch_rad,"
         "subject_x_m,subject_y_m,subject_z_m,angle_to_best_view_deg,projected_spread,in_frame,distance_m,"
@@ -74,6 +77,7 @@ inline void write_frames_csv(const std::filesystem::path& file, const std::vecto
   if (partner)
     os << ",partner_x_m,partner_y_m,partner_z_m,partner_distance_m,partner_nearest_joint_m,partner_in_frame,both_in_frame,"
           "mutual_occlusion,angle_to_group_view_deg";
+  if (partner && identity) os << ",subject_track_id,partner_track_id,identity_switch";
   os << '\n';
   for (const auto& f : frames) {
     using detail::num;
@@ -121,6 +125,8 @@ inline void write_frames_csv(const std::filesystem::path& file, const std::vecto
       num(os, f.pair.occlusion);
       os << ',';
       num(os, f.pair.angle_to_group_view_deg);
+      if (identity)
+        os << ',' << f.pair.subject_track_id << ',' << f.pair.partner_track_id << ',' << (f.pair.identity_switch ? 1 : 0);
     }
     os << '\n';
   }
@@ -210,7 +216,11 @@ inline void write_summary_json(std::ostream& os, const ClipSummary& s, const std
     pf("min_partner_distance_m", P.min_partner_distance_m);
     pf("min_partner_nearest_joint_m", P.min_partner_nearest_joint_m);
     os << in2 << "\"frames_subject_within_radius\": " << P.frames_lead_within_radius << ",\n";
-    os << in2 << "\"frames_partner_within_radius\": " << P.frames_partner_within_radius << "\n" << in << "},\n";
+    os << in2 << "\"frames_partner_within_radius\": " << P.frames_partner_within_radius;
+    if (P.tracked)  // only a system that tracks identities itself (the perfect runs' JSON is unchanged)
+      os << ",\n" << in2 << "\"identity_switches\": " << P.identity_switches << ",\n"
+         << in2 << "\"target_is_subject\": " << (P.target_is_subject ? "true" : "false");
+    os << "\n" << in << "},\n";
   }
   {
     const PerceptionSummary& P = s.perception;
