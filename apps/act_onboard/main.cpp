@@ -18,6 +18,8 @@
 // talks to it through a one-slot mailbox the control loop only ever try-locks, so a camera
 // thread preempted inside it can delay a setpoint by one 5 ms turn, never block the stream.
 #include <act/cinematographer/cinematographer.hpp>
+#include <act/cinematographer/group.hpp>
+#include <act/cinematographer/tracked_group.hpp>
 #include <act/mocap/load.hpp>
 #include <act/mocap/resample.hpp>
 #include <act/onboard/mavlink_connection.hpp>
@@ -50,6 +52,7 @@
 #include <filesystem>
 #include <memory>
 #include <mutex>
+#include <random>
 #include <string>
 #include <thread>
 #include <vector>
@@ -113,6 +116,8 @@ struct Options {
   std::string mavlink = "udpin:0.0.0.0:14540";
   std::string autopilot = "px4";
   std::string clip = "synthetic:walker";
+  std::string partner_clip;        // issue 14: the partner, same take and capture frame as --subject-clip
+  std::string filming = "group";   // with --partner-clip: group (the pair's view) or target (the subject, the partner an obstacle)
   std::string perception = "perfect";
   double perception_latency = 0;
   double duration = 0;  // 0: the clip's length
@@ -152,15 +157,29 @@ struct Mailbox {
 class CameraLoop {
  public:
   CameraLoop(const Options& o, const act::sim::ClipReplay& clip, Mailbox& mailbox, double film_s,
-             act_onboard::SubjectShared& subject, act_onboard::SkeletonMail* mail, act_onboard::PerceptionThread* perception)
-      : o_(o), clip_(clip), mailbox_(mailbox), cine_(params(o)), subject_(subject), mail_(mail), perception_thread_(perception) {
+             act_onboard::SubjectShared& subject, act_onboard::SkeletonMail* mail, act_onboard::PerceptionThread* perception,
+             const act::sim::ClipReplay* partner = nullptr)
+      : o_(o), clip_(clip), partner_clip_(partner), mailbox_(mailbox), cine_(params(o)), subject_(subject), mail_(mail),
+        perception_thread_(perception) {
+    rng_.seed(o.seed);  // the order of the two detections (--partner-clip with the tracker)
     rows_.reserve(static_cast<std::size_t>((film_s + 60) * 30));
     if (o.perception == "stereo") {
       act::sim::StereoNoiseParams np;
       np.seed = o.seed;
       perception_ = std::make_unique<act::sim::StereoPerception>(act::sim::StereoCameraModel{}, np);
+      np.seed = o.seed + 1;  // the partner's own noise stream (act_sim's)
+      partner_perception_ = std::make_unique<act::sim::StereoPerception>(act::sim::StereoCameraModel{}, np);
     } else {
       perception_ = std::make_unique<act::sim::PerfectPerception>();
+      partner_perception_ = std::make_unique<act::sim::PerfectPerception>();
+    }
+    if (partner_clip_ != nullptr) {  // the pair: the GroupCinematographer, identity from the tracker with stereo noise
+      Group::Params gp;
+      gp.loop = params(o);
+      gp.mode = o.filming == "target" ? cin::GroupMode::target : cin::GroupMode::group;
+      gp.target = 0;  // index 0: the subject (labelled), or the person the drone faces at the start (tracked)
+      group_ = std::make_unique<Group>(gp);
+      if (o.perception == "stereo") tracked_ = std::make_unique<Tracked>();
     }
     if (!o.stall_arg.empty()) parse_window(o.stall_arg, stall_);  // checked at parse
     if (!o.dropout_arg.empty()) parse_window(o.dropout_arg, dropout_);
@@ -214,6 +233,17 @@ class CameraLoop {
   void write_to(OnboardLog& log) const {
     if (placed_) log.set_placement(placement_, filming_started_);
     for (const FrameRow& r : rows_) log.add_frame(r);
+    if (partner_clip_ != nullptr) {
+      log.set_pair(true);
+      nlohmann::json p = {{"partner_clip", o_.partner_clip}, {"filming", o_.filming},
+                          {"placement", "the subject's (the same take, the same capture frame)"},
+                          {"identity", tracked_ ? "subject_tracker" : "labelled"}};
+      if (tracked_) {
+        p["identity_switches"] = switches_;
+        p["target_is_subject"] = target_is_subject_;
+      }
+      log.set_block("pair", p);
+    }
   }
 
  private:
@@ -223,6 +253,8 @@ class CameraLoop {
       placed_ = true;
       filming_started_ = snap.filming_started;
       cine_.reset();
+      if (group_) group_->reset();
+      if (tracked_) tracked_->reset();
       std::lock_guard<std::mutex> lock(subject_.m);  // the simulated camera films it from now on
       subject_.place = placement_;
       subject_.filming_started = filming_started_;
@@ -286,14 +318,57 @@ class CameraLoop {
     } else {
       perception_->measure(t_capture, truth_, snap.estimate.position, snap.estimate.yaw, measured_);
     }
-    cine_.update(t_capture, measured_, now, snap.plan.reference(now), out_);
-    pf.subject_seen = out_.status != cin::CinematographerStatus::no_subject &&
-                      out_.status != cin::CinematographerStatus::rejected_time;
-    pf.segment = out_.has_segment() ? &out_.segment : nullptr;
+    if (group_) {
+      pair_frame(t_capture, clip_t, tf, now, snap);
+    } else {
+      cine_.update(t_capture, measured_, now, snap.plan.reference(now), out_);
+    }
+    const cin::CinematographerOutput<double>& out = this->out();
+    pf.subject_seen = out.status != cin::CinematographerStatus::no_subject &&
+                      out.status != cin::CinematographerStatus::rejected_time;
+    pf.segment = out.has_segment() ? &out.segment : nullptr;
     pf.gimbal_valid = true;
-    pf.gimbal_pitch = out_.gimbal_pitch;
-    pf.gimbal_yaw = out_.gimbal_yaw;
+    pf.gimbal_pitch = out.gimbal_pitch;
+    pf.gimbal_yaw = out.gimbal_yaw;
   }
+
+  // --partner-clip: the partner measured like the subject, then the group's frame: labelled
+  // (index 0 the subject, 1 the partner) with --perception perfect; with stereo both skeletons
+  // unlabelled, in an order shuffled per frame (--seed), through the SubjectTracker
+  // (TrackedGroupInput: index 0 the person the drone faces when filming starts).
+  void pair_frame(double t_capture, double clip_t, double tf, double now, const ob::PlanSnapshot& snap) {
+    partner_clip_->pose_at(clip_t, raw_);
+    placement_.apply(raw_, partner_truth_);
+    if (dropout_.contains(tf)) {
+      partner_measured_.valid.reset();
+      partner_measured_.positions.setConstant(std::numeric_limits<double>::quiet_NaN());
+    } else {
+      partner_perception_->measure(t_capture, partner_truth_, snap.estimate.position, snap.estimate.yaw, partner_measured_);
+    }
+    subject_id_ = partner_id_ = -1;
+    if (tracked_) {
+      const bool swap = (rng_() >> 63) != 0;
+      det_.clear();
+      det_.push(swap ? partner_measured_ : measured_);
+      det_.push(swap ? measured_ : partner_measured_);
+      tracked_->update(t_capture, det_, snap.estimate.position, snap.estimate.yaw);
+      subject_id_ = tracked_->id_of_detection(swap ? 1 : 0);
+      partner_id_ = tracked_->id_of_detection(swap ? 0 : 1);
+      // Judged against the truth (the log only): a person's id differing from its first.
+      if (first_id_[0] < 0) first_id_[0] = subject_id_;
+      if (first_id_[1] < 0) first_id_[1] = partner_id_;
+      if ((subject_id_ >= 0 && subject_id_ != first_id_[0]) || (partner_id_ >= 0 && partner_id_ != first_id_[1])) ++switches_;
+      target_is_subject_ = tracked_->id_at(0) >= 0 && tracked_->id_at(0) == first_id_[0];
+      group_->update(t_capture, tracked_->input(), now, snap.plan.reference(now), gout_);
+    } else {
+      gin_.count = 2;
+      gin_.measured[0] = measured_;
+      gin_.measured[1] = partner_measured_;
+      group_->update(t_capture, gin_, now, snap.plan.reference(now), gout_);
+    }
+  }
+
+  const cin::CinematographerOutput<double>& out() const { return group_ ? gout_.loop : out_; }
 
   void record_row(double now, const ob::PlanSnapshot& snap) {
     // Footage metrics from telemetry (the estimate), against the placed truth at now.
@@ -305,8 +380,9 @@ class CameraLoop {
     row.t = now;
     row.clip_t = now - snap.filming_started;
     row.state = snap.state;
-    row.status = out_.status;
-    row.plan_status = out_.plan_status;
+    const cin::CinematographerOutput<double>& out = this->out();
+    row.status = out.status;
+    row.plan_status = out.plan_status;
     row.drone = snap.estimate.position;
     row.reference = snap.plan.reference(now).position;
     Eigen::Vector3d c, axis;
@@ -315,17 +391,41 @@ class CameraLoop {
       row.distance = (snap.estimate.position - c).norm();
       if (best_view_axis(truth_now_, axis)) row.angle_deg = act::sim::angle_to_axis_deg(snap.estimate.position, c, axis);
     }
-    row.gimbal_pitch = out_.gimbal_pitch;
-    row.gimbal_yaw = out_.gimbal_yaw;
+    row.gimbal_pitch = out.gimbal_pitch;
+    row.gimbal_yaw = out.gimbal_yaw;
+    if (partner_clip_ != nullptr) {
+      partner_clip_->pose_at(std::max(0.0, now - snap.filming_started), raw_);
+      placement_.apply(raw_, partner_now_);
+      if (act::centroid(partner_now_, c)) {
+        row.partner = c;
+        row.partner_distance = (snap.estimate.position - c).norm();
+      }
+      row.subject_id = subject_id_;
+      row.partner_id = partner_id_;
+    }
     rows_.push_back(row);  // reserved for the flight at set-up
   }
 
+  using Group = cin::GroupCinematographer<double, 4>;
+  using Tracked = cin::TrackedGroupInput<double, 4>;
   const Options& o_;
   const act::sim::ClipReplay& clip_;
+  const act::sim::ClipReplay* partner_clip_;
   Mailbox& mailbox_;
   cin::Cinematographer<double> cine_;
   cin::CinematographerOutput<double> out_;
-  std::unique_ptr<act::sim::PerceptionModel> perception_;
+  std::unique_ptr<act::sim::PerceptionModel> perception_, partner_perception_;
+  std::unique_ptr<Group> group_;
+  Group::Output gout_;
+  Group::Input gin_;
+  std::unique_ptr<Tracked> tracked_;
+  Tracked::Detections det_;
+  std::mt19937_64 rng_;
+  int first_id_[2] = {-1, -1};
+  int subject_id_ = -1, partner_id_ = -1;
+  long switches_ = 0;
+  bool target_is_subject_ = false;
+  act::SkeletonFrame<double> partner_truth_, partner_measured_, partner_now_;
   act::sim::ClipPlacement placement_;
   bool placed_ = false, has_row_ = false;
   double filming_started_ = -1;
@@ -358,6 +458,16 @@ int main(int argc, char** argv) {
   app.add_option("--subject-clip", o.clip,
                  "The subject: a CMU clip file, a name in $ACT_MOCAP_DIR (e.g. 135_06), or synthetic:walker / synthetic:dancer (no data needed)")
       ->check(act::apps::clip_exists());
+  auto* partner_opt = app.add_option("--partner-clip", o.partner_clip,
+                 "Issue 14, filming a couple: the partner's clip, recorded in the same take and capture frame as --subject-clip "
+                 "(e.g. --subject-clip 60_01 --partner-clip 61_01, the CMU salsa couple), placed with the subject's transform; "
+                 "filmed with the GroupCinematographer (--filming); with --perception stereo both skeletons go unlabelled "
+                 "through the SubjectTracker. Not with --cameras (the perception thread reconstructs one person)")
+      ->check(act::apps::clip_exists());
+  auto* filming_opt = app.add_option("--filming", o.filming,
+                 "With --partner-clip: group (the pair's view: both in frame) or target (the paper's view of the person the "
+                 "drone faces when filming starts, the other an obstacle); act_sim's act-group / act-target")
+      ->check(act::apps::one_of({"group", "target"}));
   app.add_option("--perception", o.perception, "perfect (the MoCap truth) or stereo (act_sim's stereo noise model, from the reported pose)")
       ->check(act::apps::one_of({"perfect", "stereo"}));
   app.add_option("--perception-latency", o.perception_latency, "s from a skeleton's capture to its use (the two-clock seam)")
@@ -497,6 +607,11 @@ int main(int argc, char** argv) {
                                         {"--model", !o.cam.model.empty()}, {"--camera-pitch-deg", o.cam.pitch_given}})
         if (given) throw std::invalid_argument(std::string(name) + ": needs --cameras");
     }
+    if (partner_opt->count() > 0 && cameras)
+      throw std::invalid_argument("--partner-clip: not with --cameras " + o.cam.cameras +
+                                  ": the perception thread reconstructs one person (docs/onboard.md); use --perception perfect|stereo");
+    if (filming_opt->count() > 0 && partner_opt->count() == 0)
+      throw std::invalid_argument("--filming: needs --partner-clip (one subject is filmed by the single loop)");
     if (cameras && o.perception != "perfect")
       throw std::invalid_argument("--perception " + o.perception + ": with --cameras the skeleton comes from the cameras");
     if (!camera_size.empty() || o.cam.fps > 0 || !o.cam.fourcc.empty()) {
@@ -531,6 +646,16 @@ int main(int argc, char** argv) {
     ob::OffboardSession session(sp);  // validates (throws act::InvalidParameter naming the field)
     const act::sim::ClipReplay clip(act::mocap::resample(act::apps::load(act::apps::find_clip(o.clip)), 25.0));
     const double film_s = o.duration > 0 ? o.duration : clip.duration();
+    std::unique_ptr<act::sim::ClipReplay> partner;
+    if (!o.partner_clip.empty()) {  // the same take: at least as many frames at 25 Hz
+      auto seq = act::mocap::resample(act::apps::load(act::apps::find_clip(o.partner_clip)), 25.0);
+      if (seq.size() < clip.size())
+        throw std::invalid_argument("--partner-clip: " + o.partner_clip + " has " + std::to_string(seq.size()) +
+                                    " frames at 25 Hz, fewer than --subject-clip's " + std::to_string(clip.size()) + ": not the same take");
+      seq.times.resize(clip.size());
+      seq.frames.resize(clip.size());
+      partner = std::make_unique<act::sim::ClipReplay>(std::move(seq));
+    }
     // The cameras before anything connects: a camera that cannot open, a bad calibration or a
     // model that does not load is an error (exit 1) before the vehicle is touched.
     act_onboard::SubjectShared subject;
@@ -560,7 +685,7 @@ int main(int argc, char** argv) {
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
     Mailbox mailbox;
-    CameraLoop camera(o, clip, mailbox, film_s, subject, cameras ? &skeleton_mail : nullptr, perception.get());
+    CameraLoop camera(o, clip, mailbox, film_s, subject, cameras ? &skeleton_mail : nullptr, perception.get(), partner.get());
     std::atomic<bool> stop{false};
     std::thread camera_thread([&] {
       sched_param normal{};

@@ -34,6 +34,11 @@ struct FrameRow {
   double distance = std::numeric_limits<double>::quiet_NaN();
   double angle_deg = std::numeric_limits<double>::quiet_NaN();
   double gimbal_pitch = 0, gimbal_yaw = 0;
+  // --partner-clip: the partner's true centre and distance (telemetry), and the tracker's ids
+  // given to the subject's and the partner's detections (-1: none, or labelled input).
+  Eigen::Vector3d partner = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  double partner_distance = std::numeric_limits<double>::quiet_NaN();
+  int subject_id = -1, partner_id = -1;
 };
 
 class OnboardLog {
@@ -58,6 +63,8 @@ class OnboardLog {
     filming_started_ = filming_started;
   }
   void add_frame(const FrameRow& r) { frames_.push_back(r); }
+  /// --partner-clip: frames.csv gets the partner's columns.
+  void set_pair(bool pair) { pair_ = pair; }
   void add_setpoint(double t) { setpoints_.push_back(t); }
   /// A block of summary.json written by another part (the cameras' "perception").
   void set_block(const std::string& key, nlohmann::json v) { blocks_[key] = std::move(v); }
@@ -160,15 +167,22 @@ class OnboardLog {
 
     std::ofstream f(fs::path(dir_) / "frames.csv");
     f << "t,clip_t,state,status,plan_status,drone_x,drone_y,drone_z,ref_x,ref_y,ref_z,subject_x,subject_y,subject_z,"
-         "distance_m,angle_to_best_view_deg,gimbal_pitch,gimbal_yaw\n";
+         "distance_m,angle_to_best_view_deg,gimbal_pitch,gimbal_yaw"
+      << (pair_ ? ",partner_x,partner_y,partner_z,partner_distance_m,subject_track_id,partner_track_id\n" : "\n");
     char buf[512];
     for (const FrameRow& r : frames_) {
-      std::snprintf(buf, sizeof buf, "%.4f,%.4f,%s,%s,%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.3f,%.4f,%.4f\n",
+      std::snprintf(buf, sizeof buf, "%.4f,%.4f,%s,%s,%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.3f,%.4f,%.4f",
                     r.t, r.clip_t, std::string(to_string(r.state)).c_str(), std::string(to_string(r.status)).c_str(),
                     act::planning::to_string(r.plan_status).data(), r.drone.x(), r.drone.y(), r.drone.z(), r.reference.x(),
                     r.reference.y(), r.reference.z(), r.subject.x(), r.subject.y(), r.subject.z(), r.distance,
                     r.angle_deg, r.gimbal_pitch, r.gimbal_yaw);
       f << buf;
+      if (pair_) {
+        std::snprintf(buf, sizeof buf, ",%.4f,%.4f,%.4f,%.4f,%d,%d", r.partner.x(), r.partner.y(), r.partner.z(),
+                      r.partner_distance, r.subject_id, r.partner_id);
+        f << buf;
+      }
+      f << '\n';
     }
     std::ofstream g(fs::path(dir_) / "setpoints.csv");
     g << "t\n";
@@ -184,7 +198,7 @@ class OnboardLog {
   std::vector<double> setpoints_;
   nlohmann::json blocks_ = nlohmann::json::object();
   act::sim::ClipPlacement placement_;
-  bool placed_ = false;
+  bool placed_ = false, pair_ = false;
   double filming_started_ = -1;
   double t_begin_ = 0;
 };

@@ -255,6 +255,12 @@ set(cases
   "act_onboard|--render-supersample|--render-supersample|1.5"
   "act_onboard|--perception-timeout|--perception-timeout|nan"
   "act_onboard|--perception|--cameras|sim|--perception|stereo"
+  # act_onboard filming a couple (issue 14)
+  "act_onboard|--partner-clip|--partner-clip|${NODIR}/x.amc"
+  "act_onboard|--partner-clip|--partner-clip|synthetic:runner"
+  "act_onboard|--partner-clip|--cameras|sim|--partner-clip|synthetic:dancer"
+  "act_onboard|--filming|--partner-clip|synthetic:dancer|--filming|both"
+  "act_onboard|--filming|--filming|target"
   # act_vehicle_sim
   "*act_vehicle_sim|--latency|--latency|nan"
   "act_vehicle_sim|--autopilot|--autopilot|inav"

@@ -27,7 +27,7 @@ function(act_onboard_closed_loop_tests)
     ACT_TEST_WORK_DIR="${PROJECT_BINARY_DIR}/tests/onboard/closed_loop")
   add_dependencies(test_onboard_closed_loop act_onboard act_vehicle_sim act_sim act_perceive)
   set(scenarios flight:135_06 flight:35_17 sigkill subject_dropout pilot_takeover pilot_takeover_ardupilot link_cut geofence low_battery sigint planner_stall node_autopilot
-      cameras_sim cameras_stall)
+      cameras_sim cameras_stall flight_pair)
   # Under the sanitizers the four scenarios that drive every thread of act_onboard through a
   # failsafe (the camera loop losing the subject, the link dropping, the planner stalling, the
   # perception thread's cameras running dry): the others fly the same code for longer in real

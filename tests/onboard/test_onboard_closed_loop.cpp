@@ -23,6 +23,11 @@
 //   cameras_sim           --cameras sim --record: as flight (rate, gaps, 2 m), perception latency and
 //                         rate reported, and the recording replayed by act_perceive: the same skeletons
 //   cameras_stall         --cameras recording:DIR of a 2.5 s recording that ends: hold, then land
+//   flight_pair           the CMU salsa couple (60_01 + --partner-clip 61_01, issue 14), --filming
+//                         group, --perception stereo (identity from the SubjectTracker): as flight
+//                         (rate, gaps), the true path >= 2 m from each dancer, both dancers in the
+//                         filming camera's frame (the truth: position, gimbal pitch and heading)
+//                         on >= 95 % of the 25 Hz frames, no identity switch
 //
 //   test_onboard_closed_loop SCENARIO [CLIP]     (ACT_MOCAP_DIR: the CMU clips)
 #include <act/mocap/load.hpp>
@@ -434,6 +439,78 @@ void flight(const std::string& clip) {
   ACT_CHECK(std::abs(within - sim_within) <= 0.15);
 }
 
+// Issue 14: the salsa couple on the drone, judged from the vehicle's truth log (position, gimbal)
+// against both dancers placed where act_onboard placed the subject (one transform, one take).
+void flight_pair() {
+  const std::string lead = "60_01", follow = "61_01";
+  const act::sim::ClipReplay probe(act::mocap::resample(act::mocap::load_clip(clip_path(lead)), 25.0));
+  V3 c0;
+  act::centroid(probe.frame(0), c0);
+  const double start_alt = c0.z() + 1.5;
+  Setup s;
+  s.clip = lead;
+  s.film_duration = probe.duration();
+  s.vehicle_duration = s.film_duration + 8;
+  s.vehicle_args = {"--start-airborne", std::to_string(start_alt)};
+  s.onboard_args = {"--handover", "request", "--on-exit", "hold", "--partner-clip", clip_path(follow), "--filming", "group",
+                    "--perception", "stereo"};
+  const Run r = fly("flight_pair", s);
+  ACT_CHECK(r.summary.value("offboard_entered", false));
+  if (!r.summary.contains("placement") || !r.summary.contains("pair") || r.truth.size() == 0) {
+    std::fprintf(stderr, "no placement / pair / truth:\n%s\n%s\n", r.onboard_out.c_str(), r.vehicle_out.c_str());
+    ACT_CHECK(false);
+    return;
+  }
+  const FlightStats f = judge_flight(r, lead, s.film_duration);  // the lead: rate, gaps, 2 m, limits
+  ACT_CHECK(f.judged);
+  if (!f.judged) return;
+  // The partner (same placement) and both in the filming camera's frame, at 25 Hz while in offboard.
+  const Truth& t = r.truth;
+  const Subject a(lead, r.summary), b(follow, r.summary);
+  const act::PinholeCamera<double> camera;  // the filming camera act_sim scores (Zenmuse X3, 94 deg)
+  double min_d_partner = 1e9, min_joint_partner = 1e9, next_ms = 0;
+  long n = 0, n_both = 0;
+  const double film_end_ms = a.filming_ms + 1000 * s.film_duration;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const double ms = t.num(i, "time_boot_ms");
+    if (ms < a.filming_ms || !offboard(t, i)) continue;
+    if (ms > film_end_ms) break;
+    const V3 p = a.world(t, i);
+    const act::SkeletonFrame<double> pa = a.at(ms), pb = b.at(ms);
+    V3 c;
+    if (act::centroid(pb, c)) min_d_partner = std::min(min_d_partner, (p - c).norm());
+    for (int j = 0; j < act::kJointCount; ++j)
+      if (pb.valid.test(static_cast<std::size_t>(j))) min_joint_partner = std::min(min_joint_partner, (p - pb.positions.col(j)).norm());
+    if (ms < next_ms) continue;
+    next_ms = ms + 40;
+    // The camera: the gimbal's NED heading and horizon-relative pitch (the vehicle's truth).
+    const double yaw_ned = std::isfinite(t.num(i, "gimbal_yaw")) ? t.num(i, "gimbal_yaw") : t.num(i, "yaw");
+    const act::CameraPose<double> cam{p, act::frames::yaw_ned_to_enu(yaw_ned), t.num(i, "gimbal_pitch")};
+    ++n;
+    n_both += act::sim::in_frame(pa, cam, camera, 0.0) && act::sim::in_frame(pb, cam, camera, 0.0);
+  }
+  const double both = n ? double(n_both) / n : 0;
+  const json& P = r.summary.at("pair");
+  const long switches = P.value("identity_switches", -1L);
+  std::printf("flight_pair: setpoints %.1f Hz median, largest age %.3f s (%d machine stalls); min distance lead %.2f m "
+              "(nearest joint %.2f m), follow %.2f m (nearest joint %.2f m); both in frame %.1f%% of %ld frames; max |v| %.2f "
+              "m/s, max |a| %.2f m/s^2; identity switches %ld\n",
+              f.median_rate, f.max_age, f.machine_stalls, f.min_d, f.min_joint, min_d_partner, min_joint_partner, 100 * both, n,
+              f.max_v, f.max_a, switches);
+  ACT_CHECK(f.streamed_before >= 1.0);
+  ACT_CHECK(f.median_rate >= 45);
+  ACT_CHECK(f.max_age <= 0.1);
+  ACT_CHECK(f.machine_stalls <= 3);
+  ACT_CHECK(f.min_d >= 2.0);
+  ACT_CHECK(min_d_partner >= 2.0);
+  ACT_CHECK(f.max_v <= 1.5 * 1.2);
+  ACT_CHECK(f.max_a <= 2.5 * 1.6);
+  ACT_CHECK(n > 20 * s.film_duration);
+  ACT_CHECK(both >= 0.95);
+  ACT_CHECK(P.value("identity", "") == "subject_tracker");
+  ACT_CHECK(switches == 0);
+}
+
 double latency_ms(const json& p, const char* stage, const char* q) {
   const json& l = p.at("latency_s").at(stage);
   return l.is_null() ? std::nan("") : 1e3 * double(l.at(q));
@@ -814,7 +891,7 @@ int main(int argc, char** argv) {
   const std::map<std::string, int> ports = {{"flight", 14710}, {"sigkill", 14720}, {"subject_dropout", 14730},
                                             {"pilot_takeover", 14740}, {"pilot_takeover_ardupilot", 14745}, {"link_cut", 14750}, {"geofence", 14760},
                                             {"low_battery", 14770}, {"sigint", 14780}, {"planner_stall", 14785}, {"node_autopilot", 14790},
-                                            {"cameras_sim", 14820}, {"cameras_stall", 14830}};
+                                            {"cameras_sim", 14820}, {"cameras_stall", 14830}, {"flight_pair", 14840}};
   g_port = ports.count(sc) ? ports.at(sc) + (argc > 2 ? static_cast<int>(std::hash<std::string>{}(argv[2]) % 9) : 0) : 14799;
   act::test::data_dir("ACT_MOCAP_DIR");
   if (sc == "flight") flight(argc > 2 ? argv[2] : "135_06");
@@ -830,6 +907,7 @@ int main(int argc, char** argv) {
   else if (sc == "node_autopilot") node_autopilot();
   else if (sc == "cameras_sim") cameras_sim();
   else if (sc == "cameras_stall") cameras_stall();
+  else if (sc == "flight_pair") flight_pair();
   else {
     std::fprintf(stderr, "unknown scenario %s\n", sc.c_str());
     return 2;
