@@ -48,6 +48,12 @@ if(ACT_BUILD_TESTS AND ACT_MOCAP_DIR)
            --duration 3 --no-plots --out ${CMAKE_CURRENT_BINARY_DIR}/partner)
   set_tests_properties(act_sim_partner PROPERTIES LABELS "mocap;app" TIMEOUT 300
     PASS_REGULAR_EXPRESSION "The pair \\(60_01 with partner [^\n]*61_01[^\n]*\n[^\n]*both%[^\n]*\n60_01 +act +[^\n]*\n60_01 +act-target[^\n]*\n60_01 +act-group[^\n]*\n60_01 +activetrack")
+  # With the stereo noise act-target and act-group tell the two apart through the SubjectTracker
+  # (unlabelled, shuffled per frame): the identity table, no switch, the filmed person the lead.
+  add_test(NAME act_sim_partner_tracked COMMAND act_sim --clip ${ACT_MOCAP_DIR}/60_01.amc --partner ${ACT_MOCAP_DIR}/61_01.amc
+           --perception stereo --no-plots --out ${CMAKE_CURRENT_BINARY_DIR}/partner_tracked)
+  set_tests_properties(act_sim_partner_tracked PROPERTIES LABELS "mocap;app" TIMEOUT 300
+    PASS_REGULAR_EXPRESSION "Identity \\(SubjectTracker[^\n]*\n60_01 +act-target +identity_switches 0  target_is_subject yes\n60_01 +act-group +identity_switches 0  target_is_subject yes")
 endif()
 if(ACT_BUILD_TESTS)
   if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
