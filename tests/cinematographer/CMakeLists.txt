@@ -3,3 +3,4 @@ act_add_test(NAME test_cinematographer_loop SOURCES test_cinematographer_loop.cp
 act_add_test(NAME test_cinematographer_latency SOURCES test_cinematographer_latency.cpp)
 act_add_test(NAME test_group_cinematographer SOURCES test_group_cinematographer.cpp)
 act_add_test(NAME test_planning_mode SOURCES test_planning_mode.cpp MOCAP)
+act_add_test(NAME test_tracked_group SOURCES test_tracked_group.cpp)
