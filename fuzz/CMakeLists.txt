@@ -17,6 +17,7 @@ list(SORT harnesses)
 if(ACT_BUILD_TESTS)
   add_library(act_fuzz_replay_main OBJECT replay_main.cpp)  # compiled once for every replay driver
   target_link_libraries(act_fuzz_replay_main PRIVATE act_warnings)
+  target_compile_features(act_fuzz_replay_main PRIVATE cxx_std_17)  # clang 14 defaults to C++14
 endif()
 foreach(src IN LISTS harnesses)
   get_filename_component(stem ${src} NAME_WE)
