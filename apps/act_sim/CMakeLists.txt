@@ -29,6 +29,12 @@ if(ACT_BUILD_TESTS)
     PASS_REGULAR_EXPRESSION "Wrote [^\n]*act_frames.csv[^\n]*\n\\(no plots: they compare both systems"
     FAIL_REGULAR_EXPRESSION "Wrote [^\n]*(png|activetrack)")
 endif()
+# The ceiling (--ceiling): printed per set and written, on the synthetic subject without data.
+if(ACT_BUILD_TESTS)
+  add_test(NAME act_sim_ceiling COMMAND act_sim --systems act --duration 4 --ceiling --out ${CMAKE_CURRENT_BINARY_DIR}/bound_run)
+  set_tests_properties(act_sim_ceiling PROPERTIES LABELS app ENVIRONMENT "ACT_MOCAP_DIR="
+    PASS_REGULAR_EXPRESSION "ceiling at --vmax: estimate +[0-9.]+%, bound +[0-9.]+%; ideal follower of the current view +[0-9.]+%.*Wrote [^\n]*ceiling[.]csv")
+endif()
 # The README's CMU run, shortened: one CMU clip, both systems, plots and video.
 if(ACT_BUILD_TESTS AND ACT_MOCAP_DIR)
   add_test(NAME act_sim_smoke

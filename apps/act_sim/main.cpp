@@ -17,6 +17,8 @@
 #include <act/render/footage_renderer.hpp>
 #include <act/sim/group_systems.hpp>
 #include <act/sim/systems.hpp>
+#include <act/sim/view_ceiling.hpp>
+#include <act/sim/view_pursuit.hpp>
 #include <act/sim/writers.hpp>
 #include <act/viewpoint/body_model.hpp>
 #include <act/viewpoint/group_view.hpp>
@@ -98,6 +100,7 @@ struct Options {
   act::planning::YawTiming yaw_timing = act::planning::YawTiming::shared;
   // Simulation
   double start_distance = 4, start_height = 1.5, start_bearing_deg = 0, lag = 0, fov_deg = 94;
+  bool ceiling = false;  // issue 15: the within-30 ceiling of any camera at vmax (act/sim/view_ceiling.hpp)
   int substeps = 10;
   bool gimbal_pan = false;
   bool replan_from_reference = false;
@@ -537,6 +540,9 @@ int main(int argc, char** argv) {
       ->check(integer_range(64, 3840))->capture_default_str()->group(g_out);
   app.add_flag("!--no-plots", o.plots, "Do not run gnuplot (the data files are still written).")->group(g_out);
   app.add_flag("-q,--quiet", o.quiet, "No progress bar.")->group(g_out);
+  app.add_flag("--ceiling", o.ceiling, "Also compute, per clip and set, the ceiling of the within-30 fraction: what any camera "
+               "knowing the whole clip could film at --vmax from the same start (an upper bound and a flown estimate, "
+               "act/sim/view_ceiling.hpp); printed and written to ceiling.csv.")->group(g_out);
 
   const char* g_sim = "Simulation";
   app.add_option("--rate", o.rate, "Camera rate in Hz (the paper's stereo cameras: 25).")
@@ -920,6 +926,57 @@ int main(int argc, char** argv) {
     act::sim::write_summaries_json(out / "summary.json", summaries);
     written.add(out / "summary.json");
 
+    // The ceiling (issue 15): what any camera could do on these clips at this speed limit.
+    std::map<std::string, std::array<long, 5>> ceiling;  // set -> frames, bound, estimate, follower, follower without amax
+    if (o.ceiling) {
+      const fs::path file = out / "ceiling.csv";
+      {
+      std::ofstream cs(file);
+      if (!cs) throw std::runtime_error("cannot open " + file.string() + " for writing");
+      cs << "set,clip,frames,bound_within,estimate_within,follower_within,follower_unlimited_within,bound_fraction,estimate_fraction,"
+            "follower_fraction,follower_unlimited_fraction\n";
+      for (std::size_t i = 0; i < sources.size(); ++i) {
+        const act::sim::ClipReplay& clip = replays[i];
+        std::vector<act::sim::ViewCeilingFrame> cf(clip.size());
+        for (std::size_t k = 0; k < clip.size(); ++k) {
+          cf[k].t = clip.time(k);
+          cf[k].valid = act::centroid(clip.frame(k), cf[k].centre) && best_view_axis(clip.frame(k), cf[k].axis);
+        }
+        double pitch = 0;
+        const Eigen::Vector3d start = act::sim::initial_state(clip.frame(0), sp.initial, pitch).position;
+        act::sim::ViewCeilingParams cp;
+        cp.max_speed = o.vmax;
+        cp.safety_radius = o.safety_radius;
+        cp.min_elevation = -o.pitch_max_deg * kDeg;
+        cp.max_elevation = -o.pitch_min_deg * kDeg;
+        cp.mode = act::sim::ViewCeilingMode::bound;
+        const auto B = act::sim::view_ceiling(cf, start, cp);
+        cp.mode = act::sim::ViewCeilingMode::estimate;
+        const auto E = act::sim::view_ceiling(cf, start, cp);
+        act::sim::ViewPursuitParams fp;
+        fp.max_speed = o.vmax;
+        fp.max_acceleration = o.amax;
+        fp.radius = o.r0;
+        fp.safety_radius = o.safety_radius;
+        fp.min_elevation = cp.min_elevation;
+        fp.max_elevation = cp.max_elevation;
+        const auto P = act::sim::view_pursuit(cf, start, fp);
+        fp.max_acceleration = std::numeric_limits<double>::infinity();
+        const auto U = act::sim::view_pursuit(cf, start, fp);
+        auto& acc = ceiling[sources[i].first];
+        acc[0] += B.frames;
+        acc[1] += B.within;
+        acc[2] += E.within;
+        acc[3] += P.within;
+        acc[4] += U.within;
+        cs << sources[i].first << ',' << sources[i].second.name << ',' << B.frames << ',' << B.within << ',' << E.within << ','
+           << P.within << ',' << U.within << ',' << B.fraction() << ',' << E.fraction() << ',' << P.fraction() << ','
+           << U.fraction() << '\n';
+      }
+      }  // closed: WrittenFiles::add counts only what is on disk
+      written.add(file);
+    }
+
     // Fig. 11 data, one file per set: bin label, then the fraction per system.
     std::string set_words;
     for (const auto& s : set_order) {
@@ -1005,6 +1062,11 @@ int main(int argc, char** argv) {
       for (const auto& sys : systems)
         std::printf("  %s %s%% (%ld frames)", system_label(sys).c_str(), pct(hist[s][sys].fraction_within_30()).c_str(),
                     hist[s][sys].total);
+      if (const auto it = ceiling.find(s); it != ceiling.end() && it->second[0] > 0)
+        std::printf("\n            ceiling at --vmax: estimate %s%%, bound %s%%; ideal follower of the current view %s%% (%s%% "
+                    "without --amax)",
+                    pct(double(it->second[2]) / double(it->second[0])).c_str(), pct(double(it->second[1]) / double(it->second[0])).c_str(),
+                    pct(double(it->second[3]) / double(it->second[0])).c_str(), pct(double(it->second[4]) / double(it->second[0])).c_str());
       std::printf("\n");
     }
     std::printf("\nWrote %s\n", written.summary(out).c_str());
