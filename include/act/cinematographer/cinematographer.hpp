@@ -33,6 +33,9 @@
 //    `escape.subject_memory` seconds from its last motion. The guard assumes the caller flies
 //    the segments it is handed.
 //
+// The frame checks, the subject's velocity, the heading, the gimbal command and step 4 (the
+// view, the retreat, the fallback) are the group loop's too: one copy, loop_steps.hpp.
+//
 // Memory: fixed after construction (the refiner's windows, the selector's history, one
 // segment). update() is noexcept and allocation-free; parameters are validated once by
 // the constructor, which throws act::InvalidParameter naming the field.
@@ -43,6 +46,7 @@
 #include <act/core/skeleton.hpp>
 #include <act/cinematographer/gimbal.hpp>
 #include <act/cinematographer/look_ahead.hpp>
+#include <act/cinematographer/loop_steps.hpp>
 #include <act/cinematographer/planning_mode.hpp>
 #include <act/planning/replanner.hpp>
 #include <act/planning/safety_guard.hpp>
@@ -202,7 +206,7 @@ class Cinematographer {
       : p_((p.validate(), p)),
         refiner_(refiner),
         selector_(selector_params(p)),
-        planner_(without_fallback(p.planning)),
+        planner_(steps::without_fallback(p.planning)),
         fallback_planner_(p.planning),
         guard_(p.escape, p.planning.limits, p.planning.safety_radius, p.viewpoint.ground_z + p.viewpoint.min_height,
                p.planning.certify_depth) {}
@@ -239,32 +243,8 @@ class Cinematographer {
   ///    reference the autopilot tracks, not its estimate (timed_plan.hpp says why).
   /// noexcept, no allocation; the result always has a finite gimbal pitch.
   void update(Scalar t_capture, const Frame& measured, Scalar now, const State& drone, Output& out) noexcept {
-    out.status = CinematographerStatus::no_subject;
-    // Reasons of this frame only: a field the frame does not reach must not keep last frame's.
-    out.plan_status = planning::PlanStatus::invalid_input;
-    out.retreat_status = planning::PlanStatus::invalid_input;
-    out.view_status = viewpoint::ViewpointStatus::invalid_input;
-    out.refine_code = refinement::RefineCode::ok;
-    out.replan_tried = false;
-    out.retries = 0;
-    out.timing = SegmentTiming::paper_stretch;
-    out.guard = planning::GuardVerdict::no_subject;
-    out.predicted_clearance = std::numeric_limits<Scalar>::infinity();
-    out.escape_status = planning::EscapeStatus::invalid_input;
-    out.gimbal_pitch = gimbal_;
-    out.gimbal_yaw = std::isfinite(pan_) ? pan_ : drone.yaw;
-    out.refined_joints = 0;
-    out.model_joints = 0;
-    out.start_time = now;
-    if (!drone.all_finite()) {
-      out.status = CinematographerStatus::invalid_drone_state;
-      return;
-    }
-    // A plan starts at `now`: never before the measurement, never before the last plan.
-    if (!std::isfinite(now) || !(now >= t_capture) || now < last_now_) {
-      out.status = CinematographerStatus::rejected_time;
-      return;
-    }
+    // This frame's reasons only; a bad drone state or time refuses the frame (loop_steps.hpp).
+    if (!steps::begin_frame(t_capture, now, last_now_, drone, gimbal_, pan_, out)) return;
     // 1. Refine (on the capture clock).
     const refinement::RefineStatus rs = refiner_.update(t_capture, measured, refined_);
     out.refine_code = rs.code;
@@ -310,19 +290,7 @@ class Cinematographer {
       return;
     }
     // Subject motion for the safety sphere: the model's mean joint velocity at t.
-    Vec3 v = Vec3::Zero();
-    if (refiner_.predict_velocity(t, velocity_)) {
-      int n = 0;
-      for (int j = 0; j < kJointCount; ++j)
-        if (velocity_.valid.test(static_cast<std::size_t>(j)) && refined_.valid.test(static_cast<std::size_t>(j)) &&
-            velocity_.positions.col(j).allFinite()) {
-          v += velocity_.positions.col(j);
-          ++n;
-        }
-      if (n > 0) v /= Scalar(n);
-      const Scalar s = v.norm();
-      if (!(s <= p_.max_subject_speed)) v = s > 0 && std::isfinite(s) ? Vec3(v * (p_.max_subject_speed / s)) : Vec3::Zero();
-    }
+    const Vec3 v = steps::subject_velocity(refiner_, t, refined_, p_.max_subject_speed, velocity_);
     guard_.observe(t, centre_now, v);
     // The safety sphere is certified from the plan's start: the subject there, at constant velocity.
     centre_now += v * (now - t);
@@ -338,92 +306,64 @@ class Cinematographer {
     const Vec3 centre_next = out.viewpoint.subject_centre;
     if (out.viewpoint.held && !p_.replan_held_views) {
       out.status = CinematographerStatus::view_skipped;
-      aim_gimbal(drone.position + drone.velocity * dt, centre_next, out);
+      steps::aim(Vec3(drone.position + drone.velocity * dt), centre_next, p_, gimbal_, pan_, out);
       return;
     }
 
-    // 4. Re-plan from the flown state.
+    // 4. Re-plan from the flown state (loop_steps.hpp: the view, the retreat, the fallback).
     planning::ReplanInput<Scalar> in;
     in.start = drone;
     in.target_position = out.viewpoint.position;
-    in.target_yaw = target_yaw(out.viewpoint.yaw, drone.position, centre_next);
+    in.target_yaw = steps::target_yaw(p_.heading, out.viewpoint.yaw, drone.position, centre_next);
     in.subject.position = centre_now;
     in.subject.velocity = v;
     in.subject.acceleration.setZero();
     // Reachable mode: the view around the centre predicted at the segment's arrival.
     const Vec3 lead = reach ? ReachableView<Scalar>::lead(v, planner_.initial_duration(in), dt, p_.reachable) : Vec3::Zero();
     if (reach) in.target_position = lift(Vec3(in.target_position + lead));
-    out.replan_tried = true;
-    out.target = in.target_position;
-    out.plan_status = reach ? ReachableView<Scalar>::plan(planner_, in, p_.reachable, plan_, out.timing) : planner_.update(in, plan_);
-    out.retries = plan_.retries;
-    // Reachable mode, carrot: the segment to the view passed (limits and sphere); fly one to a
-    // nearer point on the way instead, if that is certified too.
-    if (reach && !near && p_.reachable.carrot && planning::has_segment(out.plan_status)) {
-      planning::ReplanInput<Scalar> on_way = in;
-      on_way.target_position = ReachableView<Scalar>::carrot(in.target_position, drone, p_.planning.limits.max_acceleration,
-                                                             p_.reachable);
-      if (on_way.target_position != in.target_position && planning::has_segment(planner_.update(on_way, carrot_plan_))) {
-        plan_ = carrot_plan_;
-        out.target = on_way.target_position;
-        out.retries = plan_.retries;
-      }
-    }
-    if (planning::has_segment(out.plan_status)) {
-      out.segment = plan_.segment;
-      out.status = out.viewpoint.held ? CinematographerStatus::held_view : CinematographerStatus::new_view;
-      aim_gimbal(out.segment.position(dt), centre_next, out);
-      return;
-    }
-    const planning::PlanStatus primary = out.plan_status;
-    // 4b. Retreat: stay on the current bearing at the viewpoint's radius (away from a subject
-    // that comes at the drone), if the planner's start checks passed.
-    if (p_.retreat_on_rejection && (primary == planning::PlanStatus::enters_safety_sphere ||
-                                    primary == planning::PlanStatus::infeasible_after_retries ||
-                                    primary == planning::PlanStatus::no_feasible_time)) {
-      Vec3 off = drone.position - centre_next;
-      if (off.norm() > Scalar(1e-6)) {
-        bool pc = false, hc = false;
-        const Scalar az = std::atan2(off.y(), off.x());
-        const Vec3 dir = reach ? ReachableView<Scalar>::retreat_direction(off, out.viewpoint.direction, centre_next,
-                                                                          out.viewpoint.radius, p_.viewpoint, p_.reachable,
-                                                                          !near && primary != planning::PlanStatus::enters_safety_sphere)
-                               : viewpoint::detail::limit_direction<Scalar>(Vec3(off.normalized()), centre_next,
-                                                                            out.viewpoint.radius, az, p_.viewpoint, pc, hc);
-        planning::ReplanInput<Scalar> back = in;
-        back.target_position = centre_next + out.viewpoint.radius * dir;
-        if (reach) back.target_position = lift(Vec3(back.target_position + lead));
-        back.target_yaw = target_yaw(std::atan2(-dir.y(), -dir.x()), drone.position, centre_next);
-        out.retreat_status = reach ? ReachableView<Scalar>::plan(planner_, back, p_.reachable, plan_, out.timing)
-                                   : planner_.update(back, plan_);
-        if (planning::has_segment(out.retreat_status)) {
-          out.target = back.target_position;
-          out.retries = plan_.retries;
-          out.segment = plan_.segment;
-          out.status = CinematographerStatus::retreat;
-          aim_gimbal(out.segment.position(dt), centre_next, out);
-          return;
-        }
-      }
-    }
-    // 4c. The planner's own fallback (free end, or a braking segment) to the viewpoint, last:
-    // a stop in front of an approaching subject is certified only for the segment's duration.
-    // Only the fallback runs: the primary policy has answered `primary` above.
-    if (p_.planning.fallback != planning::Fallback::none) {
-      const planning::PlanStatus fs = fallback_planner_.update_fallback(in, primary, plan_);
-      if (planning::has_segment(fs)) {
-        out.plan_status = fs;
-        out.target = plan_.segment.position(plan_.segment.duration());
-        out.retries = plan_.retries;
-        out.segment = plan_.segment;
-        out.status = CinematographerStatus::fallback;
-        aim_gimbal(out.segment.position(dt), centre_next, out);
-        return;
-      }
-    }
-    out.status = CinematographerStatus::plan_rejected;
-    aim_gimbal(drone.position + drone.velocity * dt, centre_next, out);
+    ReplanSteps st{*this, out, drone, reach, near, lead};
+    steps::replan_to_view(p_, drone, centre_next, dt, in, plan_, st, gimbal_, pan_, out);
   }
+
+  /// Step 4's policy (loop_steps.hpp, replan_to_view): the paper's planner, or the reachable
+  /// mode's (minimal-time search, carrot, step and elevation of the retreat, the lead).
+  struct ReplanSteps {
+    Cinematographer& c;
+    Output& out;
+    const State& drone;
+    bool reach, near;
+    Vec3 lead;
+
+    planning::PlanStatus plan(const planning::ReplanInput<Scalar>& in) noexcept {
+      return reach ? ReachableView<Scalar>::plan(c.planner_, in, c.p_.reachable, c.plan_, out.timing)
+                   : c.planner_.update(in, c.plan_);
+    }
+    /// Reachable mode, carrot: the segment to the view passed (limits and sphere); fly one to a
+    /// nearer point on the way instead, if that is certified too.
+    void on_way(const planning::ReplanInput<Scalar>& in, Output& o) noexcept {
+      if (!(reach && !near && c.p_.reachable.carrot && planning::has_segment(o.plan_status))) return;
+      planning::ReplanInput<Scalar> nearer = in;
+      nearer.target_position = ReachableView<Scalar>::carrot(in.target_position, drone, c.p_.planning.limits.max_acceleration,
+                                                             c.p_.reachable);
+      if (nearer.target_position != in.target_position && planning::has_segment(c.planner_.update(nearer, c.carrot_plan_))) {
+        c.plan_ = c.carrot_plan_;
+        o.target = nearer.target_position;
+        o.retries = c.plan_.retries;
+      }
+    }
+    /// The retreat stays on the current bearing (away from a subject that comes at the drone);
+    /// the reachable mode turns it toward the view (step, elevation), the paper's retreat near the subject.
+    Vec3 retreat_direction(const Vec3& off, const Vec3& centre, planning::PlanStatus primary,
+                           const viewpoint::Viewpoint<Scalar>& view) const noexcept {
+      if (!reach) return steps::bearing_direction<Scalar>(off, centre, view.radius, c.p_.viewpoint);
+      return ReachableView<Scalar>::retreat_direction(off, view.direction, centre, view.radius, c.p_.viewpoint, c.p_.reachable,
+                                                      !near && primary != planning::PlanStatus::enters_safety_sphere);
+    }
+    Vec3 place(const Vec3& target) const noexcept { return reach ? c.lift(Vec3(target + lead)) : target; }
+    planning::PlanStatus fallback(const planning::ReplanInput<Scalar>& in, planning::PlanStatus primary) noexcept {
+      return c.fallback_planner_.update_fallback(in, primary, c.plan_);
+    }
+  };
 
   /// The selector's parameters: the paper's, or with the Eq. 6 gate left to the reachable
   /// mode's hysteresis (ReachableView::shape applies it).
@@ -437,25 +377,6 @@ class Cinematographer {
   Vec3 lift(Vec3 x) const noexcept {
     x.z() = std::max(x.z(), p_.viewpoint.ground_z + p_.viewpoint.min_height);
     return x;
-  }
-
-  static planning::ReplanParams<Scalar> without_fallback(planning::ReplanParams<Scalar> p) noexcept {
-    p.fallback = planning::Fallback::none;
-    return p;
-  }
-
-  /// The target yaw for a segment to `target`: the viewpoint's (paper) or the bearing of the
-  /// predicted subject from the drone now (face_subject; reached within T_yaw, re-aimed every frame).
-  Scalar target_yaw(Scalar view_yaw, const Vec3& drone, const Vec3& subject) const noexcept {
-    if (p_.heading == Heading::paper) return view_yaw;
-    const Vec3 b = subject - drone;
-    return b.head(2).norm() > Scalar(1e-6) ? std::atan2(b.y(), b.x()) : view_yaw;
-  }
-
-  void aim_gimbal(const Vec3& camera, const Vec3& centre, Output& out) noexcept {
-    cinematographer::aim_gimbal<Scalar>(camera, centre, p_.gimbal_min_pitch, p_.gimbal_max_pitch, gimbal_, pan_);
-    out.gimbal_pitch = gimbal_;
-    if (std::isfinite(pan_)) out.gimbal_yaw = pan_;
   }
 
   Params p_;

@@ -9,7 +9,7 @@
 //   4. re-plan    one min-snap segment, certified against the 2 m sphere of every known
 //                 subject (planning::ReplanInput::others: the one nearest the drone as the
 //                 planner's `subject`, the rest as `others`), with the retreat and the
-//                 planner's fallback of the single loop;
+//                 planner's fallback of the single loop (the same code: loop_steps.hpp);
 //   5. look-ahead over every subject (planning::SafetyGuard's slots: slot 0 the filmed
 //                 subject in target mode, the others after it; an escape clears them all).
 // The gimbal centres the group's centre (group mode) or the target (target mode).
@@ -24,6 +24,7 @@
 
 #include <act/cinematographer/cinematographer.hpp>
 #include <act/cinematographer/look_ahead.hpp>
+#include <act/cinematographer/loop_steps.hpp>
 #include <act/planning/subjects.hpp>
 #include <act/viewpoint/group_view.hpp>
 
@@ -98,7 +99,7 @@ class GroupCinematographer {
         refiners_(make_refiners(refiner, std::make_index_sequence<MaxSubjects>{})),
         selector_(p.loop.viewpoint),
         group_selector_(group_view_params(p)),
-        planner_(without_fallback(p.loop.planning)),
+        planner_(steps::without_fallback(p.loop.planning)),
         fallback_planner_(p.loop.planning),
         guard_(p.loop.escape, p.loop.planning.limits, p.loop.planning.safety_radius,
                p.loop.viewpoint.ground_z + p.loop.viewpoint.min_height, p.loop.planning.certify_depth) {}
@@ -132,33 +133,12 @@ class GroupCinematographer {
   /// One frame (cinematographer.hpp's contract for t_capture, now and drone).
   void update(Scalar t_capture, const Input& in, Scalar now, const State& drone, Output& out) noexcept {
     CinematographerOutput<Scalar>& o = out.loop;
-    o.status = CinematographerStatus::no_subject;
-    o.plan_status = planning::PlanStatus::invalid_input;
-    o.retreat_status = planning::PlanStatus::invalid_input;
-    o.view_status = viewpoint::ViewpointStatus::invalid_input;
-    o.refine_code = refinement::RefineCode::ok;
-    o.replan_tried = false;
-    o.retries = 0;
-    o.guard = planning::GuardVerdict::no_subject;
-    o.predicted_clearance = std::numeric_limits<Scalar>::infinity();
-    o.escape_status = planning::EscapeStatus::invalid_input;
-    o.gimbal_pitch = gimbal_;
-    o.gimbal_yaw = std::isfinite(pan_) ? pan_ : drone.yaw;
-    o.refined_joints = 0;
-    o.model_joints = 0;
-    o.start_time = now;
     out.known.fill(false);
     out.subjects = 0;
     out.primary = out.failed_subject = -1;
     const int count = std::min(std::max(in.count, 0), MaxSubjects);
-    if (!drone.all_finite()) {
-      o.status = CinematographerStatus::invalid_drone_state;
-      return;
-    }
-    if (!std::isfinite(now) || !(now >= t_capture) || now < last_now_) {
-      o.status = CinematographerStatus::rejected_time;
-      return;
-    }
+    // The single loop's frame start and checks (loop_steps.hpp).
+    if (!steps::begin_frame(t_capture, now, last_now_, drone, gimbal_, pan_, o)) return;
     // 1. Refine every subject (on the capture clock). A refiner refusing the time refuses the frame.
     for (int i = 0; i < count; ++i) {
       const auto k = static_cast<std::size_t>(i);
@@ -177,7 +157,7 @@ class GroupCinematographer {
                p_.loop.gimbal_min_pitch, p_.loop.gimbal_max_pitch, gimbal_, pan_, o);
     // An escape re-aims at slot 0's prediction; filming the group, at the group instead.
     if (o.status == CinematographerStatus::escape && p_.mode == GroupMode::group && out.subjects > 0)
-      aim(o.segment.position(dt), aim_centre_, o);
+      steps::aim(o.segment.position(dt), aim_centre_, p_.loop, gimbal_, pan_, o);
   }
 
   const planning::GuardResult<Scalar>& guard_result() const noexcept { return guard_result_; }
@@ -196,19 +176,7 @@ class GroupCinematographer {
         predicted_[k] = refined;
       Vec3 c;
       if (static_cast<int>(predicted_[k].valid.count()) < p_.loop.min_refined_joints || !centroid(refined, c)) continue;
-      Vec3 v = Vec3::Zero();
-      if (refiners_[k].predict_velocity(t, velocity_)) {
-        int n = 0;
-        for (int j = 0; j < kJointCount; ++j)
-          if (velocity_.valid.test(static_cast<std::size_t>(j)) && refined.valid.test(static_cast<std::size_t>(j)) &&
-              velocity_.positions.col(j).allFinite()) {
-            v += velocity_.positions.col(j);
-            ++n;
-          }
-        if (n > 0) v /= Scalar(n);
-        const Scalar s = v.norm();
-        if (!(s <= p_.loop.max_subject_speed)) v = s > 0 && std::isfinite(s) ? Vec3(v * (p_.loop.max_subject_speed / s)) : Vec3::Zero();
-      }
+      const Vec3 v = steps::subject_velocity(refiners_[k], t, refined, p_.loop.max_subject_speed, velocity_);
       guard_.observe(slot(i), t, c, v);
       c += v * (now - t);
       out.known[k] = true;
@@ -257,7 +225,7 @@ class GroupCinematographer {
     aim_centre_ = centre_next;
     if (o.viewpoint.held && !p_.loop.replan_held_views) {
       o.status = CinematographerStatus::view_skipped;
-      aim(drone.position + drone.velocity * dt, centre_next, o);
+      steps::aim(Vec3(drone.position + drone.velocity * dt), centre_next, p_.loop, gimbal_, pan_, o);
       return;
     }
 
@@ -267,7 +235,7 @@ class GroupCinematographer {
     planning::ReplanInput<Scalar> in;
     in.start = drone;
     in.target_position = o.viewpoint.position;
-    in.target_yaw = target_yaw(o.viewpoint.yaw, drone.position, centre_next);
+    in.target_yaw = steps::target_yaw(p_.loop.heading, o.viewpoint.yaw, drone.position, centre_next);
     in.subject = subjects_[static_cast<std::size_t>(primary)];
     int other_index[MaxSubjects] = {};
     for (int i = 0; i < count; ++i)
@@ -275,60 +243,35 @@ class GroupCinematographer {
         other_index[in.others.size()] = i;
         in.others.push(subjects_[static_cast<std::size_t>(i)]);
       }
-    auto whose = [&](planning::PlanStatus s) {  // the subject whose sphere rejected a segment
-      if (s == planning::PlanStatus::enters_safety_sphere || s == planning::PlanStatus::start_inside_sphere)
-        out.failed_subject = plan_.violation_subject == 0 ? primary : other_index[std::max(0, plan_.violation_subject - 1)];
-      return s;
-    };
-    o.replan_tried = true;
-    o.target = in.target_position;
-    o.plan_status = whose(planner_.update(in, plan_));
-    o.retries = plan_.retries;
-    if (planning::has_segment(o.plan_status)) {
-      o.segment = plan_.segment;
-      o.status = o.viewpoint.held ? CinematographerStatus::held_view : CinematographerStatus::new_view;
-      aim(o.segment.position(dt), centre_next, o);
-      return;
-    }
-    const planning::PlanStatus primary_status = o.plan_status;
-    if (p_.loop.retreat_on_rejection && (primary_status == planning::PlanStatus::enters_safety_sphere ||
-                                         primary_status == planning::PlanStatus::infeasible_after_retries ||
-                                         primary_status == planning::PlanStatus::no_feasible_time)) {
-      Vec3 off = drone.position - centre_next;
-      if (off.norm() > Scalar(1e-6)) {
-        bool pc = false, hc = false;
-        const Scalar az = std::atan2(off.y(), off.x());
-        const Vec3 dir = viewpoint::detail::limit_direction<Scalar>(Vec3(off.normalized()), centre_next, o.viewpoint.radius, az,
-                                                                    p_.loop.viewpoint, pc, hc);
-        planning::ReplanInput<Scalar> back = in;
-        back.target_position = centre_next + o.viewpoint.radius * dir;
-        back.target_yaw = target_yaw(std::atan2(-dir.y(), -dir.x()), drone.position, centre_next);
-        o.retreat_status = whose(planner_.update(back, plan_));
-        if (planning::has_segment(o.retreat_status)) {
-          o.target = back.target_position;
-          o.retries = plan_.retries;
-          o.segment = plan_.segment;
-          o.status = CinematographerStatus::retreat;
-          aim(o.segment.position(dt), centre_next, o);
-          return;
-        }
-      }
-    }
-    if (p_.loop.planning.fallback != planning::Fallback::none) {
-      const planning::PlanStatus fs = whose(fallback_planner_.update_fallback(in, primary_status, plan_));
-      if (planning::has_segment(fs)) {
-        o.plan_status = fs;
-        o.target = plan_.segment.position(plan_.segment.duration());
-        o.retries = plan_.retries;
-        o.segment = plan_.segment;
-        o.status = CinematographerStatus::fallback;
-        aim(o.segment.position(dt), centre_next, o);
-        return;
-      }
-    }
-    o.status = CinematographerStatus::plan_rejected;
-    aim(drone.position + drone.velocity * dt, centre_next, o);
+    // The single loop's view, retreat and fallback (loop_steps.hpp), each answer noting whose sphere rejected it.
+    ReplanSteps st{*this, out, primary, other_index};
+    steps::replan_to_view(p_.loop, drone, centre_next, dt, in, plan_, st, gimbal_, pan_, o);
   }
+
+  /// Step 4's policy (loop_steps.hpp, replan_to_view): the paper's planner and retreat; every
+  /// answer rejected by a sphere names its subject in out.failed_subject.
+  struct ReplanSteps {
+    GroupCinematographer& c;
+    Output& out;
+    int primary;             ///< the planner's `subject`
+    const int* other_index;  ///< the subject of each of the planner's `others`
+
+    planning::PlanStatus whose(planning::PlanStatus s) noexcept {
+      if (s == planning::PlanStatus::enters_safety_sphere || s == planning::PlanStatus::start_inside_sphere)
+        out.failed_subject = c.plan_.violation_subject == 0 ? primary : other_index[std::max(0, c.plan_.violation_subject - 1)];
+      return s;
+    }
+    planning::PlanStatus plan(const planning::ReplanInput<Scalar>& in) noexcept { return whose(c.planner_.update(in, c.plan_)); }
+    void on_way(const planning::ReplanInput<Scalar>&, CinematographerOutput<Scalar>&) noexcept {}
+    Vec3 retreat_direction(const Vec3& off, const Vec3& centre, planning::PlanStatus,
+                           const viewpoint::Viewpoint<Scalar>& view) const noexcept {
+      return steps::bearing_direction<Scalar>(off, centre, view.radius, c.p_.loop.viewpoint);
+    }
+    Vec3 place(const Vec3& target) const noexcept { return target; }
+    planning::PlanStatus fallback(const planning::ReplanInput<Scalar>& in, planning::PlanStatus primary_status) noexcept {
+      return whose(c.fallback_planner_.update_fallback(in, primary_status, c.plan_));
+    }
+  };
 
   /// The guard's slot of subject i: the filmed subject (target mode) in slot 0, whose
   /// prediction an escape re-aims at, the others after it in index order; filming the group,
@@ -338,10 +281,6 @@ class GroupCinematographer {
     return i == p_.target ? 0 : i < p_.target ? i + 1 : i;
   }
 
-  static planning::ReplanParams<Scalar> without_fallback(planning::ReplanParams<Scalar> p) noexcept {
-    p.fallback = planning::Fallback::none;
-    return p;
-  }
   static viewpoint::GroupViewParams<Scalar> group_view_params(const Params& p) {
     viewpoint::GroupViewParams<Scalar> v = p.view;
     v.viewpoint = p.loop.viewpoint;
@@ -350,17 +289,6 @@ class GroupCinematographer {
   template <std::size_t... I>
   static std::array<Refiner, MaxSubjects> make_refiners(const RefinerParams& r, std::index_sequence<I...>) {
     return {{((void)I, Refiner(r))...}};
-  }
-
-  Scalar target_yaw(Scalar view_yaw, const Vec3& drone, const Vec3& subject) const noexcept {
-    if (p_.loop.heading == Heading::paper) return view_yaw;
-    const Vec3 b = subject - drone;
-    return b.head(2).norm() > Scalar(1e-6) ? std::atan2(b.y(), b.x()) : view_yaw;
-  }
-  void aim(const Vec3& camera, const Vec3& centre, CinematographerOutput<Scalar>& o) noexcept {
-    cinematographer::aim_gimbal<Scalar>(camera, centre, p_.loop.gimbal_min_pitch, p_.loop.gimbal_max_pitch, gimbal_, pan_);
-    o.gimbal_pitch = gimbal_;
-    if (std::isfinite(pan_)) o.gimbal_yaw = pan_;
   }
 
   Params p_;
