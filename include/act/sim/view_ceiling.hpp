@@ -164,7 +164,13 @@ inline ViewCeilingResult view_ceiling(const std::vector<ViewCeilingFrame>& clip,
   const double min_dh = p.safety_radius * std::cos(p.max_elevation);
 
   // Moves between layers: offsets within vmax Delta (+ 2h for the bound).
-  const double dt_step = K > 1 ? (clip.back().t - clip.front().t) / double(K - 1) * step : 0.0;
+  // (frames need not be evenly spaced: the bound allows the longest time between two layers,
+  // the estimate's path the shortest, so that it keeps the speed limit everywhere)
+  double dt_step = 0;
+  for (int s = 1; s < layers; ++s) {
+    const double g = clip[std::size_t(std::min(K - 1, s * step))].t - clip[std::size_t((s - 1) * step)].t;
+    dt_step = s == 1 ? g : bound ? std::max(dt_step, g) : std::min(dt_step, g);
+  }
   const double move = p.max_speed * dt_step + 2 * h;
   const int rc = int(std::floor(move / p.cell + 1e-9));
   std::vector<std::pair<int, int>> off_xy;
