@@ -25,11 +25,14 @@
 //                          predicts (never more than r_s), so the number it reports is proven.
 // The candidates are a fixed table: no allocation, noexcept, a bounded number of checks
 // (at most directions x durations x 2 certified dynamics checks). The forecast and its ranking
-// are in forecast.hpp. EscapeSearch::deferred (the default) ranks first, on tables of the
-// candidates' responses (forecast.hpp, detail::RestStart: every candidate is linear in its
-// displacement), deciding every comparison as the exact sums would, and certifies the winner
-// last (see EscapePlanner::plan and docs/planning.md); EscapeSearch::sequential certifies every
-// winner in turn (the search before issue 15, the reference).
+// are in forecast.hpp. EscapeSearch::deferred (the default; escape_search.hpp) ranks first, on
+// tables of the candidates' responses (forecast.hpp, detail::RestStart: every candidate is
+// linear in its displacement), deciding every comparison as the exact sums would, and certifies
+// the winner last (see escape_search.hpp and docs/planning.md); EscapeSearch::sequential
+// (here) certifies every winner in turn (the search before issue 15, the reference).
+// The per-call scratch (forecast grids, the tables of one start state, candidates: 50-90 KB)
+// is the planner's workspace, allocated once on the heap by the constructor, not the stack of
+// the calling thread (a flight stack's thread may have a small one); see EscapePlanner.
 // Several people (subjects.hpp, issue 14): every function also takes a SubjectSet; a plan's
 // distance is then the minimum over the subjects (each with its own predicted motion), the
 // escape maximises that minimum, leaves "away" from the nearest subject and keeps facing the
@@ -40,6 +43,7 @@
 #include <act/core/error.hpp>
 #include <act/planning/closed_form.hpp>
 #include <act/planning/feasibility.hpp>
+#include <act/planning/escape_search.hpp>
 #include <act/planning/forecast.hpp>
 #include <act/planning/safety_sphere.hpp>
 
@@ -47,6 +51,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <string_view>
 
 namespace act::planning {
@@ -128,14 +133,68 @@ struct EscapeOutput {
   int retries = 0;                      ///< deferred search: runs again after a last winner failed its certificate
 };
 
-/// Chooses the escape segment (see the file comment). Stateless apart from its parameters.
+namespace detail {
+/// One candidate of the sequential search: the min-snap segment (same generator, same start
+/// state up to jerk, rest end) to start + len u in T, facing the subject's predicted position at
+/// its end (or keeping the heading where facing it turns too fast, see dynamics()), with its
+/// forecast samples (squared distances).
+template <typename S>
+struct EscapeCandidate {
+  S len = S(0), T = S(0);
+  Vec3<S> target = Vec3<S>::Zero();
+  MinSnapSegment<S> seg;
+  bool down = false;  ///< heading down (the floor may then stop it, not a shorter one)
+  std::array<S, ForecastGrid<S>::kMaxSamples + 1> d2;  ///< all samples, once `all` is set
+  bool all = false;
+  Vec3<S> end = Vec3<S>::Zero();  ///< the segment's end point (detail::end_point)
+  S last2 = S(0);
+  ClearanceForecast<S> clear;
+  int at = 0;  ///< the forecast sample where it comes closest
+  int ti = 0;  ///< index of T in kT
+};
+
+/// EscapePlanner::plan's per-call scratch (both searches), kept off the caller's stack.
+template <typename S>
+struct EscapeWorkspace {
+  static constexpr int K = ForecastGrid<S>::kMaxSamples + 1;
+  ForecastGrid<S> grid;  ///< the subjects at the forecast's sample times
+  ForecastGrid<S> own;   ///< the same over a candidate's own duration (its claimed clearance)
+  std::array<S, K> own_tau, own_d2, verify_d2;
+  std::array<std::array<S, K>, kEscapeDurations> tau_of;  ///< normalised sample times per duration
+  std::array<EscapeCandidate<S>, 3> candidate;              ///< c0, c1 of the sequential search; verify()'s
+  EscapeTables<S> tables;                                   ///< the deferred search's (escape_search.hpp)
+};
+
+/// Owns one EscapeWorkspace on the heap (allocated on construction, value-initialised). A copy
+/// gets a new workspace of its own (scratch: there is nothing to copy); assignment keeps it.
+template <typename S>
+class EscapeWorkspaceBox {
+ public:
+  EscapeWorkspaceBox() : w_(std::make_unique<EscapeWorkspace<S>>()) {}
+  EscapeWorkspaceBox(const EscapeWorkspaceBox&) : EscapeWorkspaceBox() {}
+  EscapeWorkspaceBox& operator=(const EscapeWorkspaceBox&) noexcept { return *this; }
+  ~EscapeWorkspaceBox() = default;
+  /// The workspace, writable through a const planner (the box is its mutable scratch).
+  EscapeWorkspace<S>& operator*() const noexcept { return *w_; }
+
+ private:
+  std::unique_ptr<EscapeWorkspace<S>> w_;
+};
+}  // namespace detail
+
+/// Chooses the escape segment (see the file comment). Its parameters and the constructor's
+/// tables (forecast.hpp, detail::RestResponses) do not change after construction; plan() is
+/// const but uses the planner's workspace (the per-call scratch, ~70 KB, allocated on the heap
+/// once by the constructor; a copy allocates its own) instead of the caller's stack. So one
+/// planner object must not be used from two threads at once: give each thread its own copy.
+/// plan() itself never allocates and never throws.
 template <typename S>
 class EscapePlanner {
  public:
   static constexpr int kAzimuths = 8;   ///< relative to "away from the subject": 0, +-45, +-90, +-135, 180 deg
   static constexpr int kElevations = 4; ///< 0, 30, 55, 75 deg, plus straight up
-  static constexpr int kDurations = 7;  ///< s, below
-  static constexpr double kT[kDurations] = {0.6, 0.9, 1.3, 1.6, 2.0, 2.5, 3.0};
+  static constexpr int kDurations = detail::kEscapeDurations;  ///< s, below
+  static constexpr const double (&kT)[kDurations] = detail::kEscapeT;  ///< 0.6, 0.9, 1.3, 1.6, 2.0, 2.5, 3.0
 
   /// `min_z` (m, W): the lowest point an escape may reach, the floor of whoever owns the
   /// planner (the cinematographer's viewpoint.ground_z + viewpoint.min_height).
@@ -199,37 +258,27 @@ class EscapePlanner {
     static constexpr double kEl[kElevations] = {0, 30, 55, 75};
     const S deg = frames::pi<S>() / S(180);
 
-    bool any = false, best_reaches = false;
-    ClearanceForecast<S> best_clear{-std::numeric_limits<S>::infinity(), -std::numeric_limits<S>::infinity()};
-    S best_len = S(0);
-    int best_at = -1;  // the forecast sample where the best candidate so far comes closest
+    // The per-call scratch, in the planner's workspace (not on the stack; see the class comment).
+    detail::EscapeWorkspace<S>& ws = *ws_;
+    bool any = false;
+    detail::EscapeBest<S> best;  // the best candidate so far (both searches rank against it)
+    bool& best_reaches = best.reaches;
+    ClearanceForecast<S>& best_clear = best.clear;
+    S& best_len = best.len;
+    int& best_at = best.at;  // the forecast sample where the best candidate so far comes closest
     // One family from the start, re-targeted per candidate (the same coefficients as a new
     // family, bit for bit; MinSnapFamily::retarget).
     MinSnapFamily<S> fam(start, start.position, start.yaw, EndCondition::rest);
     // The subject at the forecast's sample times, once (the forecast of every candidate).
-    detail::ForecastGrid<S> grid;
+    detail::ForecastGrid<S>& grid = ws.grid;
     const bool gridded = grid.set(subjects, p_.horizon, p_.samples);
-    std::array<std::array<S, detail::ForecastGrid<S>::kMaxSamples + 1>, kDurations> tau_of;
+    auto& tau_of = ws.tau_of;
     for (auto& t : tau_of) t[0] = S(-1);  // not computed yet
     const int n_dir = kAzimuths * kElevations + 1;
 
-    // One candidate: the min-snap segment (same generator, same start state up to jerk, rest
-    // end) to start + len u in T, facing the subject's predicted position at its end (or
-    // keeping the heading where facing it turns too fast, see dynamics()), with its forecast
-    // samples (squared distances).
-    struct Candidate {
-      S len = S(0), T = S(0);
-      Vec3<S> target = Vec3<S>::Zero();
-      MinSnapSegment<S> seg;
-      bool down = false;  ///< heading down (the floor may then stop it, not a shorter one)
-      std::array<S, detail::ForecastGrid<S>::kMaxSamples + 1> d2;  ///< all samples, once `all` is set
-      bool all = false;
-      Vec3<S> end = Vec3<S>::Zero();  ///< the segment's end point (detail::end_point)
-      S last2 = S(0);
-      ClearanceForecast<S> clear;
-      int at = 0;  ///< the forecast sample where it comes closest
-      int ti = 0;  ///< index of T in kT
-    };
+    // One candidate (detail::EscapeCandidate, in the workspace: build() sets every field a
+    // new one would have).
+    using Candidate = detail::EscapeCandidate<S>;
     auto sample2 = [&](const Candidate& c, int k) {
       if (!gridded) return detail::clearance_sample2(c.seg, S(0), subjects, p_.horizon, p_.samples, k);
       return c.all ? c.d2[k] : detail::grid_sample2(c.seg, c.end, grid, k);
@@ -248,6 +297,8 @@ class EscapePlanner {
       c.all = false;
       c.end = detail::end_point(c.seg);
       c.last2 = sample2(c, p_.samples);
+      c.clear = ClearanceForecast<S>{};  // (a new candidate's; set by full_pass before it is read)
+      c.at = 0;
     };
     // Its certified dynamics, facing the subject's predicted position at its end; a yaw rate
     // too high facing it: the same move keeping the heading (x, y, z and so the forecast
@@ -328,8 +379,9 @@ class EscapePlanner {
     // the sampled minimum over [0, T], never more than asked, with 5 % slack; then c is the best.
     // The sampled minimum over [0, T] is predicted_clearance(seg, 0, subjects, T, samples) on a
     // grid of T (every sample at once: the same numbers).
-    detail::ForecastGrid<S> own;
-    std::array<S, detail::ForecastGrid<S>::kMaxSamples + 1> own_tau{}, own_d2{};
+    detail::ForecastGrid<S>& own = ws.own;
+    auto& own_tau = ws.own_tau;
+    auto& own_d2 = ws.own_d2;
     auto own_minimum = [&](const Candidate& c) {
       if (!own.set(subjects, c.T, p_.samples)) return predicted_clearance(c.seg, S(0), subjects, c.T, p_.samples).minimum;
       for (int k = 0; k <= own.samples; ++k) own_tau[k] = std::min((S(0) + own.t[k]) / c.T, S(1));
@@ -385,19 +437,6 @@ class EscapePlanner {
       if (u.z() < S(0)) L = std::min(L, std::max(S(0), (start.position.z() - min_z_) / -u.z()));
       return L;
     };
-    // The best-so-far state the ranking compares with (the deferred search sets it per winner).
-    struct Best {
-      bool reaches = false;
-      ClearanceForecast<S> clear;
-      S len = S(0);
-      int at = -1;
-    };
-    auto set_best = [&](const Best& b) {
-      best_reaches = b.reaches;
-      best_clear = b.clear;
-      best_len = b.len;
-      best_at = b.at;
-    };
     // The sequential search (EscapeSearch::sequential, the reference): each forecast winner is
     // certified before it becomes the best.
     auto scan = [&] {
@@ -416,7 +455,7 @@ class EscapePlanner {
           // limits, where every candidate is built), a first candidate that loses it stops the
           // search there whatever its dynamics; then the dynamics.
           if (!(L > S(1e-3))) continue;
-          Candidate c0;
+          Candidate& c0 = ws.candidate[0];
           build(c0, L, T, ti, u);
           if (quick_loss(c0)) continue;  // the search stops at c0 here
           const S L1 = L * S(0.6);
@@ -431,7 +470,7 @@ class EscapePlanner {
             if (r0 != k_floor_down || !has1) continue;
           }
           if (!has1) continue;
-          Candidate c1;
+          Candidate& c1 = ws.candidate[1];
           build(c1, L1, T, ti, u);
           if (quick_loss(c1) || !dynamics(c1)) continue;  // c1 could not be chosen, whatever c0's forecast
           if (r0 < 0) r0 = full_pass(c0);
@@ -440,253 +479,23 @@ class EscapePlanner {
         }
       }
     };
-    // EscapeSearch::deferred: the same candidates in the same order and the same decisions,
-    // computed on the tables of detail::RestStart (every candidate is linear in its
-    // displacement: a forecast sample is three multiply-adds, a dynamics witness sample six),
-    // with the certificates deferred to the last winner:
-    //   - the forecast decisions (wins, the stride-4 forecast of a downward candidate) are
-    //     those of the exact Horner sums: the tables are within `eps` of them (a bound on the
-    //     rounding of both, five orders above it), each comparison is decided on the tables
-    //     when it holds by more than that, else on the exact sums of both candidates;
-    //   - the floor: certified on the tables' Bernstein coefficients when they clear it by
-    //     more than that, else above_floor() of the exact segment;
-    //   - a forecast winner becomes the best at once unless a sampled witness on the tables
-    //     (sampled_violation's, then dense_violation's samples) shows its dynamics fail;
-    //   - the last winner is certified (its exact segment: dynamics facing the subject or
-    //     keeping the heading, the floor, the clearance it claims); if it fails, the
-    //     sequential search decides.
-    // The same answer as the sequential search whenever every forecast winner would have
-    // passed its certificates (up to a witness decided within rounding of its limit).
+    // EscapeSearch::deferred (escape_search.hpp): the same candidates in the same order and the
+    // same decisions, computed on the tables of detail::RestStart, with the certificates deferred
+    // to the last winner (certified here, verify()).
     const bool limited = std::isfinite(lim_.max_speed) && std::isfinite(lim_.max_acceleration);
-    using Rest = detail::RestStart<S, N>;
-    struct Lin {  // a candidate on the tables
-      S len, T;
-      int ti, slot, second;  // slot: direction x kDurations + ti; second: the 0.6 L one
-      Vec3<S> u, d;
-      bool down;
-      S last2;      // the final sample (tables)
-      bool full;    // `clear` computed (tables, or exact)
-      bool exact;   // `clear` is the exact forecast
-      int at;       // the sample where it comes closest
-      ClearanceForecast<S> clear;
-    };
-    std::array<Rest, kDurations> rest;           // set below when the deferred search runs
-    std::array<Bernstein<S, 7>, kDurations> zb;  // zero displacement z - min_z, Bernstein
-    S eps = S(0);
-    // The yaw rate (d/dtau) of the heading-keeping segment at the witness times, and whether a
-    // sample of it is above the limit (then a candidate passes its dynamics only facing the
-    // subject, see dynamics()).
-    constexpr int kW = detail::RestResponses<S>::kWitness;
-    std::array<std::array<S, kW>, kDurations> yaw0;
-    std::array<bool, kDurations> keep_fails;
-    const bool yaw_limited = std::isfinite(lim_.max_yaw_rate);
-    auto over_yaw = [&](int ti, S dyaw) {  // a witness sample of |yaw'| above wmax T (the certificate's slack)
-      const S l = lim_.max_yaw_rate * S(kT[ti]) * (S(1) + kRelativeTolerance<S>);
-      bool over = false;
-      for (int m = 0; m < kW; ++m) over = over || std::abs(yaw0[ti][m] + dyaw * resp_[ti].h1[m]) > l;
-      return over;
-    };
-    auto set_tables = [&] {
-      for (int ti = 0; ti < kDurations; ++ti) {
-        const auto& R = resp_[ti];
-        for (int m = 0; m < kW; ++m)
-          yaw0[ti][m] = start.yaw_rate * R.g11[m] + start.yaw_acceleration * R.g21[m] + start.yaw_jerk * R.g31[m];
-        keep_fails[ti] = yaw_limited && over_yaw(ti, S(0));
-        rest[ti].set(resp_[ti], start, grid);
-        zb[ti] = to_bernstein<S, 7>(fam.at(S(kT[ti])).axis(axis_z));  // fam still at zero displacement
-        for (auto& b : zb[ti]) b -= min_z_;
-      }
-      const S Tm = S(kT[kDurations - 1]);  // the longest candidate: L grows with T
-      eps = Rest::error(start, subjects, p_.horizon,
-                        std::min(lim_.max_acceleration * Tm * Tm / S(7.513), lim_.max_speed * Tm / S(2.1875)) +
-                            start.velocity.norm() * Tm * S(0.5),
-                        Tm);
-    };
-    // Candidates whose certificate failed as a last winner: (slot, first or second, dynamics
-    // or clearance), so a search run again treats them as the sequential search does.
-    constexpr int kRetries = 3;
-    std::array<int, kRetries> failed{};
-    int n_failed = 0;
-    auto failure = [&](int slot, int second) {  // -1 none, 0 dynamics, 1 claimed clearance
-      for (int i = 0; i < n_failed; ++i)
-        if (failed[i] / 2 == slot * 2 + second) return failed[i] % 2;
-      return -1;
-    };
-    auto deferred = [&](Lin& top) -> int {  // the number of forecast winners; `top` the last
-      const S tie = ClearanceForecast<S>::tie;
-      bool best_exact = true;  // best_clear is exact (or the initial -inf)
-      int won = 0;
-      // Three-valued comparisons of values known to within ea and eb: 1 surely, 0 surely not,
-      // -1 too close to call.
-      auto gt = [](S a, S ea, S b, S eb) { return a - ea > b + eb ? 1 : (a + ea < b - eb ? 0 : -1); };
-      auto and3 = [](int x, int y) { return x == 0 || y == 0 ? 0 : (x == 1 && y == 1 ? 1 : -1); };
-      auto or3 = [](int x, int y) { return x == 1 || y == 1 ? 1 : (x == 0 && y == 0 ? 0 : -1); };
-      auto eb = [&] { return best_exact ? S(0) : eps; };
-      auto wins3 = [&](S len, const ClearanceForecast<S>& f, S ef) {  // wins() on values within ef
-        const int reach = gt(f.minimum, ef, wanted, S(0));
-        const int shorter = !best_reaches || len < best_len;
-        const int better = best_reaches ? 0
-                                        : or3(gt(f.minimum, ef, best_clear.minimum + tie, eb()),
-                                              and3(gt(f.minimum, ef, best_clear.minimum - tie, eb()),
-                                                   gt(f.final, ef, best_clear.final, eb())));
-        if (reach >= 0) return reach ? shorter : better;
-        return shorter == better ? better : -1;
-      };
-      auto make = [&](Lin& c, S len, int ti, const Vec3<S>& u) {
-        c.len = len;
-        c.T = S(kT[ti]);
-        c.ti = ti;
-        c.u = u;
-        c.d = (start.position + len * u) - start.position;
-        c.down = u.z() < S(0);
-        c.last2 = rest[ti].sample2(resp_[ti], c.d, p_.samples);
-        c.full = c.exact = false;
-        c.at = p_.samples;
-        ++out.candidates;
-      };
-      auto exact_segment = [&](const Lin& c) {
-        fam.retarget_position(start, start.position + c.len * c.u);
-        return fam.at(c.T);
-      };
-      auto exactify = [&](Lin& c) {  // the forecast of full_pass (the same numbers)
-        if (c.exact) return;
-        const MinSnapSegment<S> seg = exact_segment(c);
-        if (tau_of[c.ti][0] < S(0))
-          for (int k = 0; k <= grid.samples; ++k) tau_of[c.ti][k] = std::min((S(0) + grid.t[k]) / c.T, S(1));
-        std::array<S, detail::ForecastGrid<S>::kMaxSamples + 1> d2;
-        detail::grid_all2(seg, tau_of[c.ti], grid, d2);
-        S m2 = std::numeric_limits<S>::infinity();
-        for (int k = 0; k <= p_.samples; ++k) m2 = std::min(m2, d2[k]);
-        c.clear.minimum = std::sqrt(m2);
-        c.clear.final = std::sqrt(d2[p_.samples]);
-        c.full = c.exact = true;
-      };
-      auto exact_best = [&] {
-        if (best_exact) return;
-        exactify(top);
-        best_clear = top.clear;
-        best_exact = true;
-      };
-      auto tables_full = [&](Lin& c) {
-        if (c.full) return;
-        std::array<S, detail::ForecastGrid<S>::kMaxSamples + 1> d2;
-        rest[c.ti].all2(resp_[c.ti], c.d, d2);
-        S m2 = d2[0];
-        int at = 0;
-        for (int k = 1; k <= p_.samples; ++k)
-          if (d2[k] < m2) m2 = d2[k], at = k;
-        c.clear.minimum = std::sqrt(m2);
-        c.clear.final = std::sqrt(c.last2);
-        c.at = at;
-        c.full = true;
-      };
-      auto wins_full = [&](Lin& c) {
-        tables_full(c);
-        const int w = wins3(c.len, c.clear, c.exact ? S(0) : eps);
-        if (w >= 0) return w == 1;
-        exactify(c);
-        exact_best();
-        return wins(c.len, c.clear);
-      };
-      auto wins4 = [&](Lin& c) {  // wins() on the stride-4 forecast (quick_loss of a downward candidate)
-        S m2 = std::numeric_limits<S>::infinity(), last2 = m2;
-        for (int k = 0;; k = std::min(k + 4, p_.samples)) {
-          last2 = k == p_.samples ? c.last2 : rest[c.ti].sample2(resp_[c.ti], c.d, k);
-          m2 = std::min(m2, last2);
-          if (k == p_.samples) break;
-        }
-        const ClearanceForecast<S> f{std::sqrt(m2), std::sqrt(last2)};
-        const int w = wins3(c.len, f, eps);
-        if (w >= 0) return w == 1;
-        const MinSnapSegment<S> seg = exact_segment(c);
-        exact_best();
-        return wins(c.len, detail::grid_clearance(seg, detail::end_point(seg), grid, 4));
-      };
-      const S d0 = std::sqrt(rest[0].sample2(resp_[0], Vec3<S>::Zero(), 0));  // sample 0: the same for all
-      auto pruned = [&](const Lin& c) {  // quick_loss of an upward or level candidate: surely !wins
-        S U2 = std::min(c.last2, d0 * d0);
-        if (best_at >= 0 && best_at < p_.samples) U2 = std::min(U2, rest[c.ti].sample2(resp_[c.ti], c.d, best_at));
-        const S U = std::sqrt(U2);
-        if (gt(wanted, S(0), U, eps) != 1) return false;  // U may reach `wanted`
-        if (best_reaches) return true;
-        return gt(best_clear.minimum - tie, eb(), U, eps) == 1 ||
-               (gt(best_clear.final, eb(), std::sqrt(c.last2), eps) == 1 && gt(best_clear.minimum + tie, eb(), U, eps) == 1);
-      };
-      auto floor_ok = [&](const Lin& c) {  // above_floor() of c's segment
-        const auto& b = zb[c.ti];
-        bool sure = true;
-        for (int i = 0; i <= 7; ++i) sure = sure && (i < 4 ? b[i] : b[i] + c.d.z()) > S(-1e-9) + eps;
-        return sure || above_floor(exact_segment(c));
-      };
-      // A witness that dynamics() fails: speed or acceleration (sampled_violation's samples, or
-      // dense_violation's); with `dense`, also the yaw rate both facing the subject and keeping the
-      // heading (the facing yaw as dynamics() computes it).
-      auto fails = [&](const Lin& c, bool dense) {
-        if (rest[c.ti].witness(resp_[c.ti], c.d, lim_, dense)) return true;
-        if (!dense || !keep_fails[c.ti]) return false;
-        const Vec3<S> look = filmed.at(c.T) - (start.position + c.len * c.u);
-        const S facing = look.head(2).norm() > S(1e-6) ? std::atan2(look.y(), look.x()) : start.yaw;
-        return over_yaw(c.ti, (start.yaw + frames::wrap_angle(facing - start.yaw)) - start.yaw);
-      };
-      auto pass = [&](Lin& c) -> int {  // full_pass
-        if (!floor_ok(c)) return c.down ? k_floor_down : k_lose;
-        return wins_full(c) ? k_pass : k_lose;
-      };
-      auto push = [&](Lin& c) {
-        int reach = gt(c.clear.minimum, c.exact ? S(0) : eps, wanted, S(0));
-        if (reach < 0) {
-          exactify(c);
-          reach = c.clear.minimum >= wanted;
-        }
-        top = c;
-        best_exact = c.exact;
-        set_best(Best{reach == 1, c.clear, c.len, c.at});
-        ++won;
-      };
-      for (int dir = 0; dir < n_dir; ++dir) {
-        const Vec3<S> u = direction(dir);
-        for (int ti = 0; ti < kDurations; ++ti) {
-          const S L = length(u, S(kT[ti]));
-          if (best_reaches && L >= best_len) break;
-          if (!(L > S(1e-3))) continue;
-          const int slot = dir * kDurations + ti, f0 = n_failed > 0 ? failure(slot, 0) : -1;
-          Lin c0;
-          make(c0, L, ti, u);
-          c0.slot = slot;
-          c0.second = 0;
-          if (c0.down ? !wins4(c0) : pruned(c0)) continue;  // quick_loss
-          const S L1 = L * S(0.6);
-          const bool has1 = L1 > S(1e-3);
-          int r0 = -1;
-          if (f0 != 0 && !fails(c0, false)) {  // (a failed dynamics certificate: as a witness)
-            r0 = pass(c0);
-            if (r0 == k_lose) continue;
-            if (r0 == k_pass && !fails(c0, true)) {
-              if (f0 < 0) push(c0);  // (its claimed clearance failed: the sequential search stops here)
-              continue;
-            }
-          }
-          if (!has1) continue;  // infeasible, or k_floor_down: a shorter one may do
-          Lin c1;
-          make(c1, L1, ti, u);
-          c1.slot = slot;
-          c1.second = 1;
-          if ((c1.down ? !wins4(c1) : pruned(c1)) || fails(c1, false) || fails(c1, true)) continue;
-          if (r0 < 0) r0 = pass(c0);
-          if (r0 == k_lose) continue;  // c0 lost: the search would have stopped before c1
-          if (pass(c1) == k_pass && (n_failed == 0 || failure(slot, 1) < 0)) push(c1);
-        }
-      }
-      return won;
-    };
+    using Lin = detail::TabulatedCandidate<S>;
+    detail::DeferredEscapeSearch<S, N> deferred{start,     subjects, wanted, p_.horizon, min_z_, p_.samples,
+                                                depth_,    lim_,     resp_,  grid,       fam,    ws.tables,
+                                                tau_of,    best,     out.candidates};
+    detail::EscapeRetries retries;
     // The last winner, certified on its exact segment (then it is the answer): 1; 0 its
     // dynamics fail, 2 its claimed clearance, -1 the floor (the tables' decision was wrong).
     auto verify = [&](Lin& top) {
-      Candidate c;
+      Candidate& c = ws.candidate[2];
       build(c, top.len, top.T, top.ti, top.u);
       if (!above_floor(c.seg)) return -1;
       if (!top.exact) {
-        std::array<S, detail::ForecastGrid<S>::kMaxSamples + 1> d2;
+        std::array<S, detail::ForecastGrid<S>::kMaxSamples + 1>& d2 = ws.verify_d2;
         if (tau_of[top.ti][0] < S(0))
           for (int k = 0; k <= grid.samples; ++k) tau_of[top.ti][k] = std::min((S(0) + grid.t[k]) / top.T, S(1));
         detail::grid_all2(c.seg, tau_of[top.ti], grid, d2);
@@ -701,23 +510,24 @@ class EscapePlanner {
     };
     auto reset_best = [&] {
       any = false;
-      set_best(Best{false, ClearanceForecast<S>{-std::numeric_limits<S>::infinity(), -std::numeric_limits<S>::infinity()},
-                    S(0), -1});
+      best = detail::EscapeBest<S>{};
     };
     if (p_.search == EscapeSearch::deferred && gridded && tables_ && limited) {
       // A last winner that fails its certificate is marked as the sequential search would
       // find it (dynamics: the 0.6 L one may follow; claimed clearance: the slot ends) and the
-      // deferred search runs again, up to kRetries times; then the sequential search decides.
-      set_tables();
+      // deferred search runs again, up to EscapeRetries::kMax times; then the sequential search
+      // decides.
+      deferred.set_tables();
       for (;;) {
         Lin top;
-        if (deferred(top) == 0) return out.status = EscapeStatus::none_feasible;  // as the sequential search
+        if (deferred.run(n_dir, direction, length, retries, top) == 0)
+          return out.status = EscapeStatus::none_feasible;  // as the sequential search
         const int v = verify(top);
         if (v == 1) return out.status = best_reaches ? EscapeStatus::found : EscapeStatus::best_effort;
         reset_best();
         ++out.retries;
-        if (v < 0 || n_failed == kRetries) break;
-        failed[n_failed++] = (top.slot * 2 + top.second) * 2 + (v == 2);
+        if (v < 0 || retries.n == detail::EscapeRetries::kMax) break;
+        retries.mark(top.slot, top.second, v == 2);
       }
       ++out.fallbacks;
     }
@@ -727,7 +537,8 @@ class EscapePlanner {
   }
 
  private:
-  enum : int { k_lose = 0, k_pass = 1, k_floor_down = 2 };
+  static constexpr int k_lose = detail::k_escape_lose, k_pass = detail::k_escape_pass,
+                       k_floor_down = detail::k_escape_floor_down;
   static int duration_index(S T) noexcept {
     for (int i = 0; i < kDurations; ++i)
       if (S(kT[i]) == T) return i;
@@ -736,10 +547,7 @@ class EscapePlanner {
 
   /// Certified z(t) >= min_z over the segment (Bernstein form, as the other checks).
   bool above_floor(const MinSnapSegment<S>& seg) const noexcept {
-    Bernstein<S, 7> z = to_bernstein<S, 7>(seg.axis(axis_z));
-    for (int i = 0; i <= 7; ++i) z[i] -= min_z_;
-    S tau = S(0);
-    return certify_nonnegative<S, 7>(z, S(1e-9), tau, depth_) == SignCertificate::nonnegative;
+    return detail::escape_above_floor(seg, min_z_, depth_);
   }
 
   EscapeParams<S> p_;
@@ -748,6 +556,9 @@ class EscapePlanner {
   int depth_ = 20;
   bool tables_ = false;  ///< resp_ is set (samples <= ForecastGrid::kMaxSamples)
   std::array<detail::RestResponses<S>, kDurations> resp_;
+  /// The per-call scratch of plan() (see the class comment): on the heap, allocated here once;
+  /// plan() is const but writes it.
+  detail::EscapeWorkspaceBox<S> ws_;
 };
 
 }  // namespace act::planning
