@@ -1,7 +1,7 @@
 act_add_test(NAME test_planning_min_snap SOURCES test_min_snap.cpp)
 act_add_test(NAME test_planning_certify SOURCES test_certify.cpp)
 act_add_test(NAME test_planning_replanner SOURCES test_replanner.cpp)
-act_add_test(NAME test_planning_escape SOURCES test_escape.cpp)
+act_add_test(NAME test_planning_escape SOURCES test_escape.cpp LIBS Threads::Threads)
 act_add_test(NAME test_planning_property SOURCES test_property.cpp TIMEOUT 600)
 act_add_test(NAME test_planning_timed_plan SOURCES test_timed_plan.cpp)
 act_add_test(NAME test_planning_minimal_time SOURCES test_minimal_time.cpp TIMEOUT 600)

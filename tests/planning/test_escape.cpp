@@ -2,7 +2,8 @@
 // heading at a hovering drone (the case the paper's per-segment check loses), the guard's
 // verdicts, and a random property test of every escape segment returned: it starts at the
 // start state (C^3), stays within the limits and above the floor, ends at rest, and keeps the
-// clearance it certifies, on a dense sampling; no allocation per call.
+// clearance it certifies, on a dense sampling; no allocation per call; a call's stack use
+// (its scratch is the planner's workspace) fits a small flight-stack thread.
 #include <act/planning/safety_guard.hpp>
 
 #include "alloc_counter.hpp"
@@ -10,6 +11,9 @@
 
 #include "random_cases.hpp"
 
+#include <pthread.h>
+
+#include <cstdlib>
 #include <cstring>
 
 #include <random>
@@ -29,6 +33,46 @@ double dense_clearance(const pl::MinSnapSegment<double>& seg, const pl::SubjectP
 }
 
 constexpr double kFloor = 0.3;  // m, W: the escapes' floor given to the planner (ground + min height)
+
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define ACT_TEST_SANITIZED 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || __has_feature(memory_sanitizer)
+#define ACT_TEST_SANITIZED 1
+#endif
+#endif
+
+// The bytes of stack `f` uses on a thread of its own: the thread's stack (kStack bytes) is
+// painted first, the untouched part measured after; minus what an empty thread touches (its
+// TLS and descriptor live in that stack). -1 if the thread cannot be started.
+template <typename F>
+long stack_use(F f) {
+  constexpr std::size_t kStack = 256 * 1024;
+  auto touched = [&](void* (*body)(void*), void* arg) -> long {
+    void* mem = nullptr;
+    if (posix_memalign(&mem, 4096, kStack) != 0) return -1;
+    std::memset(mem, 0xA5, kStack);
+    pthread_attr_t a;
+    pthread_t t;
+    pthread_attr_init(&a);
+    const bool ok = pthread_attr_setstack(&a, mem, kStack) == 0 && pthread_create(&t, &a, body, arg) == 0;
+    pthread_attr_destroy(&a);
+    if (ok) pthread_join(t, nullptr);
+    std::size_t untouched = 0;
+    const auto* b = static_cast<const unsigned char*>(mem);
+    while (untouched < kStack && b[untouched] == 0xA5) ++untouched;
+    std::free(mem);
+    return ok ? long(kStack - untouched) : -1;
+  };
+  const long empty = touched([](void*) -> void* { return nullptr; }, nullptr);
+  const long used = touched(
+      [](void* g) -> void* {
+        (*static_cast<F*>(g))();
+        return nullptr;
+      },
+      &f);
+  return empty < 0 || used < 0 ? -1 : used - empty;
+}
 
 // Every property an escape segment must have; returns false (and says why) on the first breach.
 bool escape_ok(const pl::DroneState<double>& start, const pl::SubjectPrediction<double>& subj,
@@ -100,6 +144,45 @@ int main() {
     ACT_CHECK(escape_ok(d, s, e, lim));
     ACT_CHECK(e.target.z() > d.position.z());      // over the runner: the way out here
   }
+
+  // 1b. A call's stack: the per-call scratch (forecast grids, the deferred search's tables,
+  //     candidates; 43 KB with one subject, 76 KB with up to four, on the stack before) is the
+  //     planner's workspace, so an escape fits a small flight-stack thread: the runner (one
+  //     subject, both searches) and four subjects (the deferred search), each under 32 KB
+  //     (~8 KB measured, g++ 12 -O3; the deepest certificate's subdivision included).
+  //     Sanitizers enlarge frames: not measured there.
+#ifndef ACT_TEST_SANITIZED
+  {
+    pl::DroneState<double> d;
+    d.position = Vec3(4, 0, 2.5);
+    d.yaw = M_PI;
+    pl::SubjectPrediction<double> s;
+    s.position = Vec3(0, 0, 1.0);
+    s.velocity = Vec3(4.5, 0, 0);
+    pl::SubjectSet<double, pl::kMaxSubjects> four;
+    for (int i = 0; i < pl::kMaxSubjects; ++i) {
+      pl::SubjectPrediction<double> o = s;
+      o.position += Vec3(0.5 * i, 1.5 * i - 2.0, 0.0);
+      four.push(o);
+    }
+    pl::EscapeParams<double> seq = p;
+    seq.search = pl::EscapeSearch::sequential;
+    const pl::EscapePlanner<double> sequential(seq, lim, kFloor);
+    pl::EscapeOutput<double> e1, e2, e4;
+    pl::EscapeStatus st1{}, st2{}, st4{};
+    const long one = stack_use([&] { st1 = planner.plan(d, s, wanted, e1); });
+    const long one_seq = stack_use([&] { st2 = sequential.plan(d, s, wanted, e2); });
+    const long many = stack_use([&] { st4 = planner.plan(d, four, wanted, e4); });
+    std::printf("stack of one escape: %ld B (one subject), %ld B (sequential search), %ld B (four subjects)\n", one,
+                one_seq, many);
+    ACT_CHECK(st1 == pl::EscapeStatus::found || st1 == pl::EscapeStatus::best_effort);
+    ACT_CHECK(st2 == st1);
+    ACT_CHECK(st4 == pl::EscapeStatus::found || st4 == pl::EscapeStatus::best_effort);
+    ACT_CHECK(one > 0 && one < 32 * 1024);
+    ACT_CHECK(one_seq > 0 && one_seq < 32 * 1024);
+    ACT_CHECK(many > 0 && many < 32 * 1024);
+  }
+#endif
 
   // 2. The guard: safe plan, plan to replace, inside the sphere, lost subject, bad input.
   {

@@ -42,6 +42,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 namespace act::planning::detail {
 
@@ -292,8 +293,11 @@ struct DeferredEscapeSearch {
     };
     // A witness that dynamics() fails: speed or acceleration (sampled_violation's samples, or
     // dense_violation's); with `dense`, also the yaw rate both facing the subject and keeping the
-    // heading (the facing yaw as dynamics() computes it).
-    auto fails = [&](const Lin& c, bool dense) {
+    // heading (the facing yaw as dynamics() computes it). `dense` is a compile-time constant
+    // (std::false_type / std::true_type): a copy of each, with the witness loops' counts known
+    // (a run-time flag made this search ~15 % slower; the search inside plan() had them so).
+    auto fails = [&](const Lin& c, auto dense_c) {
+      constexpr bool dense = decltype(dense_c)::value;
       if (rest[c.ti].witness(resp_[c.ti], c.d, lim_, dense)) return true;
       if (!dense || !tab.keep_fails[c.ti]) return false;
       const Vec3<S> look = filmed.at(c.T) - (start.position + c.len * c.u);
@@ -330,10 +334,10 @@ struct DeferredEscapeSearch {
         const S L1 = L * S(0.6);
         const bool has1 = L1 > S(1e-3);
         int r0 = -1;
-        if (f0 != 0 && !fails(c0, false)) {  // (a failed dynamics certificate: as a witness)
+        if (f0 != 0 && !fails(c0, std::false_type{})) {  // (a failed dynamics certificate: as a witness)
           r0 = pass(c0);
           if (r0 == k_escape_lose) continue;
-          if (r0 == k_escape_pass && !fails(c0, true)) {
+          if (r0 == k_escape_pass && !fails(c0, std::true_type{})) {
             if (f0 < 0) push(c0);  // (its claimed clearance failed: the sequential search stops here)
             continue;
           }
@@ -343,7 +347,7 @@ struct DeferredEscapeSearch {
         make(c1, L1, ti, u);
         c1.slot = slot;
         c1.second = 1;
-        if ((c1.down ? !wins4(c1) : pruned(c1)) || fails(c1, false) || fails(c1, true)) continue;
+        if ((c1.down ? !wins4(c1) : pruned(c1)) || fails(c1, std::false_type{}) || fails(c1, std::true_type{})) continue;
         if (r0 < 0) r0 = pass(c0);
         if (r0 == k_escape_lose) continue;  // c0 lost: the search would have stopped before c1
         if (pass(c1) == k_escape_pass && (n_failed == 0 || failure(slot, 1) < 0)) push(c1);
