@@ -61,6 +61,32 @@ int main() {
     ACT_CHECK(bad == 0);
     ACT_CHECK(found >= tried / 3);
   }
+  // 4. Another person (issue 14) standing at the lone detour's waypoint: the detour goes around
+  //    both (here over the partner) and keeps r_s from both under the dense sampler; one that
+  //    ignored `others` would pass through the partner (its path goes through its waypoint).
+  {
+    ReplanInput<double> in;
+    in.start.position = V3(-5, 0, 2);
+    in.target_position = V3(5, 0, 2);
+    in.subject.position = V3(0, 0.3, 2);
+    const auto alone = act::optimisation::plan_sphere_detour(in, p);
+    ACT_CHECK(alone.ok);
+    // The partner where the lone detour passes nearest the subject's side.
+    SubjectPrediction<double> partner;
+    partner.position = V3(alone.waypoint.x(), alone.waypoint.y(), 2);
+    ACT_CHECK(in.others.push(partner));
+    const auto r = act::optimisation::plan_sphere_detour(in, p);
+    double to_partner = 1e300;
+    for (const auto* g : {&r.first, &r.second})
+      for (int k = 0; k <= 2000 && r.ok; ++k) to_partner = std::min(to_partner, (g->position(g->duration() * k / 2000) - partner.position).norm());
+    std::printf("detour with a partner on the lone detour's side: ok=%d waypoint=(%.2f %.2f %.2f) nearest the partner %.2f m\n", r.ok,
+                r.waypoint.x(), r.waypoint.y(), r.waypoint.z(), to_partner);
+    if (r.ok) {
+      ACT_CHECK(dense_two(r, in, p) == Violation::none);
+      ACT_CHECK(to_partner >= p.safety_radius);
+    }
+    ACT_CHECK(r.ok);  // there is room on the other side
+  }
   // 3. NaN input: no detour.
   {
     ReplanInput<double> in;

@@ -93,6 +93,7 @@ struct DetourProblem {
         acc = std::max(acc, g.acceleration(t).norm());
         w = std::max(w, std::abs(g.yaw_rate(t)));
         clr = std::min(clr, (g.position(t) - in->subject.at(t0 + t)).norm());
+        for (const planning::SubjectPrediction<double>& q : in->others) clr = std::min(clr, (g.position(t) - q.at(t0 + t)).norm());
       }
     }
     const double k = 1 - o->limit_margin;
@@ -117,14 +118,14 @@ double detour_constraint(unsigned, const double* x, double*, void* data) {
 }  // namespace detail
 
 /// Plans a certified two-segment detour from in.start to in.target_position around the
-/// predicted subject, within p.limits. Set-up style validation is the caller's (p comes
+/// predicted subject and every other known person (in.others), within p.limits. Set-up style validation is the caller's (p comes
 /// from a constructed Replanner); NaN input returns ok = false.
 inline DetourResult plan_sphere_detour(const planning::ReplanInput<double>& in,
                                        const planning::ReplanParams<double>& p, const DetourParams& o = {}) {
   using planning::Vec3;
   DetourResult res;
   if (!in.start.all_finite() || !in.target_position.allFinite() || !std::isfinite(in.target_yaw) ||
-      !in.subject.all_finite())
+      !in.subject.all_finite() || !in.others.all_finite())
     return res;
   detail::DetourProblem pr;
   pr.in = &in;
@@ -182,12 +183,16 @@ inline DetourResult plan_sphere_detour(const planning::ReplanInput<double>& in,
   // Certify: both segments within limits, clearance against the prediction (shifted by T1).
   planning::CheckResult<double> c = planning::check_dynamics(pr.a, p.limits, p.certify_depth);
   if (c.ok()) c = planning::check_dynamics(pr.b, p.limits, p.certify_depth);
-  if (c.ok()) c = planning::check_clearance(pr.a, in.subject, p.safety_radius, p.certify_depth);
+  // Every known person (ReplanInput::subjects(): the filmed one and the others) is an obstacle.
+  const planning::SubjectSet<double> all = in.subjects();
+  if (c.ok()) c = planning::check_clearance(pr.a, all, p.safety_radius, p.certify_depth);
   if (c.ok()) {
-    planning::SubjectPrediction<double> later = in.subject;
     const double T1 = pr.a.duration();
-    later.position = in.subject.at(T1);
-    later.velocity = in.subject.velocity + in.subject.acceleration * T1;
+    planning::SubjectSet<double> later = all;
+    for (int i = 0; i < later.size(); ++i) {
+      later[i].position = all[i].at(T1);
+      later[i].velocity = all[i].velocity + all[i].acceleration * T1;
+    }
     c = planning::check_clearance(pr.b, later, p.safety_radius, p.certify_depth);
   }
   res.violation = c.violation;
