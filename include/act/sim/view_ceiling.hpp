@@ -42,6 +42,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -118,6 +119,18 @@ inline double best_line_angle(double az, double el_lo, double el_hi, const Eigen
   return best;
 }
 
+/// Throws InvalidParameter naming `who` and the frame for out-of-order times or a valid frame
+/// without a finite centre and axis, or for a non-finite start.
+inline void validate_clip(const std::vector<ViewCeilingFrame>& clip, const Eigen::Vector3d& start, const char* who) {
+  if (!start.allFinite()) throw InvalidParameter(std::string(who) + " start", "must be finite");
+  for (std::size_t k = 0; k < clip.size(); ++k) {
+    if (!std::isfinite(clip[k].t) || (k > 0 && !(clip[k].t > clip[k - 1].t)))
+      throw InvalidParameter(std::string(who) + " frame " + std::to_string(k), "times must be finite and increasing");
+    if (clip[k].valid && (!clip[k].centre.allFinite() || !clip[k].axis.allFinite() || !(clip[k].axis.norm() > 0)))
+      throw InvalidParameter(std::string(who) + " frame " + std::to_string(k), "a valid frame needs a finite centre and a non-zero axis");
+  }
+}
+
 }  // namespace detail
 
 /// The ceiling of the within-`within_deg` fraction on `clip` from `start` (see header comment).
@@ -127,13 +140,7 @@ inline ViewCeilingResult view_ceiling(const std::vector<ViewCeilingFrame>& clip,
   p.validate();
   ViewCeilingResult R;
   if (clip.empty()) return R;
-  if (!start.allFinite()) throw InvalidParameter("view_ceiling start", "must be finite");
-  for (std::size_t k = 0; k < clip.size(); ++k) {
-    if (!std::isfinite(clip[k].t) || (k > 0 && !(clip[k].t > clip[k - 1].t)))
-      throw InvalidParameter("view_ceiling frame " + std::to_string(k), "times must be finite and increasing");
-    if (clip[k].valid && (!clip[k].centre.allFinite() || !clip[k].axis.allFinite() || !(clip[k].axis.norm() > 0)))
-      throw InvalidParameter("view_ceiling frame " + std::to_string(k), "a valid frame needs a finite centre and a non-zero axis");
-  }
+  detail::validate_clip(clip, start, "view_ceiling");
   const bool bound = p.mode == ViewCeilingMode::bound;
   const double pi = frames::pi<double>();
   const double thr = p.within_deg * pi / 180;

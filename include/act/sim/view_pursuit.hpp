@@ -53,13 +53,7 @@ inline ViewCeilingResult view_pursuit(const std::vector<ViewCeilingFrame>& clip,
                                       const ViewPursuitParams& p) {
   p.validate();
   ViewCeilingResult R;
-  if (!start.allFinite()) throw InvalidParameter("view_pursuit start", "must be finite");
-  for (std::size_t k = 0; k < clip.size(); ++k) {
-    if (!std::isfinite(clip[k].t) || (k > 0 && !(clip[k].t > clip[k - 1].t)))
-      throw InvalidParameter("view_pursuit frame " + std::to_string(k), "times must be finite and increasing");
-    if (clip[k].valid && (!clip[k].centre.allFinite() || !clip[k].axis.allFinite() || !(clip[k].axis.norm() > 0)))
-      throw InvalidParameter("view_pursuit frame " + std::to_string(k), "a valid frame needs a finite centre and a non-zero axis");
-  }
+  detail::validate_clip(clip, start, "view_pursuit");
   const double thr = p.within_deg * frames::pi<double>() / 180;
   const double min_dh = p.safety_radius * std::cos(p.max_elevation);
   Eigen::Vector2d x = start.head<2>(), v = Eigen::Vector2d::Zero();
