@@ -214,6 +214,8 @@ struct UsageError : std::runtime_error {
 void check_combinations(const Options& o) {
   if (!(o.order < o.window)) throw UsageError("--order (" + std::to_string(o.order) + ") must be smaller than --window (" + std::to_string(o.window) + ")");
   if (!(o.pitch_min_deg <= o.pitch_max_deg)) throw UsageError("--pitch-min must be <= --pitch-max");
+  if (o.ceiling && !(o.pitch_min_deg < o.pitch_max_deg))
+    throw UsageError("--ceiling needs --pitch-min below --pitch-max (its estimate keeps the camera in that pitch interval)");
   if (!(o.r0 > o.safety_radius)) throw UsageError("--r0 must be larger than --safety-radius: every viewpoint would be inside the safety sphere");
   const bool paper_rest = o.timing == act::planning::TimingPolicy::paper_stretch && o.end == act::planning::EndCondition::rest;
   if (o.heading == act::cinematographer::Heading::face_subject && !paper_rest)
@@ -879,6 +881,9 @@ int main(int argc, char** argv) {
     std::vector<ClipSummary> summaries;
     std::vector<std::string> set_order;
     std::map<std::string, std::map<std::string, act::sim::AngleHistogram>> hist;  // set -> system -> histogram
+    // --ceiling: what the bound assumes of a camera path, checked on this run's flights: the
+    // smallest distance to the subject centre and the largest horizontal one (set -> min, max).
+    std::map<std::string, std::pair<double, double>> flown;
     const bool bar = !o.quiet && sources.size() > 1;
     const bool plots = o.plots && systems.size() == 2 && systems[0] == "act" && systems[1] == "activetrack" && have_gnuplot();
     for (std::size_t i = 0; i < sources.size(); ++i) {
@@ -901,6 +906,14 @@ int main(int argc, char** argv) {
         written.add(dir / (sys + "_frames.csv"));
         written.add(dir / (sys + "_path.csv"));
         hist[set][sys].merge(r.summary.angles);
+        if (o.ceiling) {
+          auto& fl = flown.try_emplace(set, std::numeric_limits<double>::infinity(), 0.0).first->second;
+          for (const auto& fr : r.frames)
+            if (fr.subject_centre.allFinite()) {
+              fl.first = std::min(fl.first, (fr.position - fr.subject_centre).norm());
+              fl.second = std::max(fl.second, (fr.position - fr.subject_centre).head<2>().norm());
+            }
+        }
         summaries.push_back(r.summary);
         run.by_system.emplace(sys, std::move(r));
       }
@@ -1067,6 +1080,10 @@ int main(int argc, char** argv) {
                     "without --amax)",
                     pct(double(it->second[2]) / double(it->second[0])).c_str(), pct(double(it->second[1]) / double(it->second[0])).c_str(),
                     pct(double(it->second[3]) / double(it->second[0])).c_str(), pct(double(it->second[4]) / double(it->second[0])).c_str());
+      if (const auto it = flown.find(s); it != flown.end() && it->second.second > 0)
+        std::printf("\n            (the bound covers camera paths at most --vmax horizontally, >= %g m from the subject centre and "
+                    "within %g m of it horizontally; this run's flights: >= %.2f m, within %.2f m)",
+                    o.safety_radius, act::sim::ViewCeilingParams{}.max_distance, it->second.first, it->second.second);
       std::printf("\n");
     }
     std::printf("\nWrote %s\n", written.summary(out).c_str());

@@ -4,32 +4,37 @@
 // The within-30 fraction of a planner is bounded by the subject, not only by the planner: a
 // dancer whose best-view axis swings 90 degrees in half a second at 3 m cannot be followed at
 // vmax = 1.5 m/s. To know what is left to gain, this computes, by dynamic programming over a
-// horizontal grid of camera positions, the best any camera path does on a known clip:
-//   * the camera knows the whole clip in advance (non-causal), starts where the systems start;
-//   * its horizontal speed is at most vmax (no acceleration limit);
-//   * its vertical position is free (it may take any elevation in the pitch interval at each
-//     frame, instantly), so only the azimuth around the subject costs time;
-//   * it keeps a horizontal distance from the subject centre that an elevation <= max_elevation
-//     at the safety radius allows (r_s cos e_max), and at most max_distance.
-// Every one of those is a relaxation of what a drone flying the paper's limits can do
-// (|v| <= 1.5 m/s in 3D, |a| <= 2.5 m/s^2, the 2 m sphere, pitch/height limits), so on a
-// grid that is also made to over-count (`bound` below) the result is an upper bound of the
-// within-30 fraction of every causal planner under those limits, ACT's and Active Track's.
+// horizontal grid of camera positions, the best a camera path does on a known clip. The camera
+// knows the whole clip in advance (non-causal), starts where the systems start, and its
+// horizontal speed is at most vmax (no acceleration limit). Two models:
+//   bound     its height is free (any elevation seen from the centre, at once) and nothing else
+//             constrains it but a horizontal distance <= max_distance from the centre: a
+//             relaxation of any drone that keeps |v| <= vmax and stays within max_distance (12 m;
+//             act_sim --ceiling prints the largest horizontal distance its systems flew, 6.6 m on
+//             the shared sets). The grid also over-counts on purpose (below), so the result is an
+//             upper bound of the within-30 count of every such camera path, causal or not: of
+//             ACT's and Active Track's flights in particular.
+//   estimate  the camera keeps the paper's pitch interval (elevation min_elevation..max_elevation
+//             seen from the centre) and the r_s sphere (horizontally >= r_s cos e_max, and at a
+//             horizontal distance d < r_s an elevation >= acos(d / r_s)); the best node path is
+//             re-scored exactly, frame by frame, interpolated in time: a real camera path
+//             (speed-limited, vertically free), so its count is <= that model's optimum. It is the
+//             "what could a camera within the paper's framing limits do" number; the bound is the
+//             proof that nothing does better than it.
 //
-// Grid and proof of the bound (ViewCeilingMode::bound). Nodes are the cells' centres, one
-// layer every `step_frames` frames (step Delta); h = cell sqrt(2) / 2. Any admissible path
-// p(t) snapped to the nearest node at each layer time t_s gives a node sequence with
-// |n_{s+1} - n_s| <= vmax Delta + 2h (the move allowed between layers) and, for a frame at t_f
-// counted at layer s (|t_f - t_s| <= Delta / 2), |p(t_f) - n_s| <= rho_f = h + vmax |t_f - t_s|.
+// Grid and proof of the bound. Nodes are the cells' centres, one layer every `step_frames`
+// frames (layer time t_s = the time of frame s step); h = cell sqrt(2) / 2. Any admissible path
+// p(t) snapped to the nearest node at each layer time gives a node sequence with
+// |n_{s+1} - n_s| <= vmax Delta_max + 2h (Delta_max the longest time between two layers: the
+// move allowed) and, for a frame at t_f counted at layer s (the frames are split into
+// consecutive windows around the layer frames), |p(t_f) - n_s| <= rho_f = h + vmax |t_f - t_s|.
 // Seen from the centre, a horizontal offset rho at horizontal distance d turns the azimuth by at
 // most asin(rho / d) (everything when rho >= d), and with the elevation free the angle to the
 // axis moves by no more than the azimuth does. So a frame within 30 deg on the path is within
-// 30 deg + asin(rho_f / d) at the node, and the node sequence scores at least what the path
-// scores: the DP's optimum over node sequences is >= every path's count.
-// ViewCeilingMode::estimate scores the nodes exactly (rho = 0, moves <= vmax Delta) and then
-// re-scores the best node path exactly, interpolated frame by frame: that path is a real
-// (speed-limited, vertically free) camera path, so its count is a lower bound of the same
-// relaxed problem; the two bracket the ceiling (docs/results.md reports both).
+// 30 deg + asin(rho_f / d) at the node, the node is within max_distance + rho_f, and the node
+// sequence scores at least what the path scores: the DP's optimum over node sequences is >=
+// every admissible path's count. The grid (the centres' box grown by max_distance) holds
+// every snapped point of an admissible path.
 // Evaluation code (act_sim --ceiling): allocates, not for a per-frame path.
 #pragma once
 
@@ -61,7 +66,7 @@ struct ViewCeilingParams {
   double safety_radius = 2;        ///< m, around the subject centre (the paper's r_s)
   double min_elevation = -frames::pi<double>() / 12;  ///< rad, camera above the centre (-max look pitch: -15 deg)
   double max_elevation = frames::pi<double>() / 4;    ///< rad (-min look pitch: 45 deg)
-  double max_distance = 8;         ///< m, largest horizontal distance to the centre
+  double max_distance = 12;        ///< m, largest horizontal distance to the centre (both models)
   double cell = 0.1;               ///< m, grid spacing
   int step_frames = 5;             ///< frames per DP layer (Delta = step_frames x frame interval)
   double within_deg = 30;          ///< the metric's threshold
@@ -106,7 +111,8 @@ namespace detail {
 /// any elevation in [el_lo, el_hi]: in the vertical half-plane of az the nearest direction to
 /// the signed axis is at its own elevation there, clamped to the interval (the angle is
 /// unimodal in the elevation); either sign of the axis.
-inline double best_line_angle(double az, double el_lo, double el_hi, const Eigen::Vector3d& axis) noexcept {
+inline double best_line_angle(double az, double el_lo, double el_hi, const Eigen::Vector3d& axis_in) noexcept {
+  const Eigen::Vector3d axis = axis_in.normalized();
   const double ca = std::cos(az), sa = std::sin(az);
   double best = frames::pi<double>();
   for (int sign = -1; sign <= 1; sign += 2) {
@@ -152,13 +158,15 @@ inline ViewCeilingResult view_ceiling(const std::vector<ViewCeilingFrame>& clip,
     lo = lo.cwiseMin(f.centre.head<2>() - Eigen::Vector2d::Constant(p.max_distance));
     hi = hi.cwiseMax(f.centre.head<2>() + Eigen::Vector2d::Constant(p.max_distance));
   }
-  const int nx = int(std::ceil((hi.x() - lo.x()) / p.cell)) + 1, ny = int(std::ceil((hi.y() - lo.y()) / p.cell)) + 1;
-  if (double(nx) * double(ny) > 2.0e7) throw InvalidParameter("ViewCeilingParams::cell", "grid too large for this clip");
+  const double gx = std::ceil((hi.x() - lo.x()) / p.cell) + 1, gy = std::ceil((hi.y() - lo.y()) / p.cell) + 1;
+  if (!(gx * gy <= 2.0e7)) throw InvalidParameter("ViewCeilingParams::cell", "grid too large for this clip (over 2e7 cells)");
+  const int nx = int(gx), ny = int(gy);
   const int n = nx * ny;
   R.cells = n;
   auto node = [&](int i) { return Eigen::Vector2d(lo.x() + (i % nx) * p.cell, lo.y() + (i / nx) * p.cell); };
 
-  // Layers: frames [s*step - step/2, s*step + step/2) count at layer s (time of frame s*step).
+  // Layers: frames [s*step - step/2, s*step - step/2 + step) count at layer s (time of frame
+  // s*step); the first layer from frame 0, the last to the clip's end.
   const int K = int(clip.size());
   const int step = p.step_frames;
   const int layers = (K - 1) / step + 1;
@@ -168,7 +176,10 @@ inline ViewCeilingResult view_ceiling(const std::vector<ViewCeilingFrame>& clip,
     if (s == 0) a = 0;
     if (s == layers - 1) b = K;
   };
-  const double min_dh = p.safety_radius * std::cos(p.max_elevation);
+  // The models (header comment): the bound's elevation is free and nothing keeps it off the
+  // centre; the estimate keeps the pitch interval and the sphere.
+  const double el_min = bound ? -pi / 2 : p.min_elevation, el_max = bound ? pi / 2 : p.max_elevation;
+  const double min_dh = bound ? 0.0 : p.safety_radius * std::cos(p.max_elevation);
 
   // Moves between layers: offsets within vmax Delta (+ 2h for the bound).
   // (frames need not be evenly spaced: the bound allows the longest time between two layers,
@@ -184,12 +195,14 @@ inline ViewCeilingResult view_ceiling(const std::vector<ViewCeilingFrame>& clip,
   for (int dy = -rc; dy <= rc; ++dy)
     for (int dx = -rc; dx <= rc; ++dx)
       if (std::hypot(dx, dy) * p.cell <= move + 1e-12) off_xy.emplace_back(dx, dy);
+  if (!bound && double(n) * double(layers) * 4.0 > 4.0e9)
+    throw InvalidParameter("ViewCeilingParams::cell / step_frames", "the estimate's path table would exceed 4 GB for this clip");
 
   constexpr int kNone = std::numeric_limits<int>::min() / 2;
   std::vector<int> F(std::size_t(n), kNone), G(std::size_t(n), kNone), score(std::size_t(n), 0);
   std::vector<unsigned char> allowed(std::size_t(n), 0);
   // Predecessor offset index per layer and node (estimate mode: the path).
-  std::vector<std::uint16_t> pred;
+  std::vector<std::uint32_t> pred;
   if (!bound) pred.assign(std::size_t(n) * std::size_t(layers), 0);
 
   auto fill_layer = [&](int s) {
@@ -199,15 +212,15 @@ inline ViewCeilingResult view_ceiling(const std::vector<ViewCeilingFrame>& clip,
     const double ts = clip[std::size_t(ks)].t;
     for (int i = 0; i < n; ++i) {
       const Eigen::Vector2d q = node(i);
-      // Allowed: the layer's frame (its centre when valid; otherwise any frame of the layer).
+      // Allowed: what an admissible path allows near the layer time. The bound: within
+      // max_distance + rho_f of every frame of the window (a necessary condition, so a
+      // relaxation); the estimate: its model at the layer's own frame.
       bool ok = true;
-      for (int k = a; k < b && ok; ++k) {
+      for (int k = bound ? a : ks; k < (bound ? b : ks + 1) && ok; ++k) {
         if (!clip[std::size_t(k)].valid) continue;
-        const Eigen::Vector2d c2 = clip[std::size_t(k)].centre.head<2>();
         const double slack = bound ? h + p.max_speed * std::abs(clip[std::size_t(k)].t - ts) : 0.0;
-        const double dh = (q - c2).norm();
+        const double dh = (q - clip[std::size_t(k)].centre.head<2>()).norm();
         if (dh + slack < min_dh || dh - slack > p.max_distance) ok = false;
-        if (!bound) break;  // exact mode: the layer's own frame only (the path is re-scored after)
       }
       allowed[std::size_t(i)] = ok ? 1 : 0;
       int sc = 0;
@@ -219,13 +232,26 @@ inline ViewCeilingResult view_ceiling(const std::vector<ViewCeilingFrame>& clip,
           const double dh = d.norm();
           const double rho = bound ? h + p.max_speed * std::abs(f.t - ts) : 0.0;
           const double tol = rho <= 0 ? 0.0 : (rho >= dh ? pi : std::asin(rho / dh));
-          if (tol >= pi) {
-            ++sc;
+          if (bound) {
+            // The sphere: a camera within rho of the node is at most dh + rho out, so (distance
+            // >= r_s) its elevation is at least e0 = acos((dh + rho) / r_s) up or down: on two
+            // caps around the vertical, at least max(0, e0 - |elevation of the axis|) from it.
+            const double e0 = std::acos(std::min(1.0, (dh + rho) / std::max(p.safety_radius, 1e-12)));
+            const double el_axis = std::asin(std::min(1.0, std::abs(f.axis.normalized().z())));
+            if (!(e0 - el_axis < thr)) continue;
+            if (tol >= pi) {
+              ++sc;
+              continue;
+            }
+            const double az = std::atan2(d.y(), d.x());
+            const double ang = std::min(detail::best_line_angle(az, e0, pi / 2, f.axis), detail::best_line_angle(az, -pi / 2, -e0, f.axis));
+            if (ang < thr + tol) ++sc;
             continue;
           }
-          double el_lo = p.min_elevation;
+          double el_lo = el_min;
           if (!bound && dh < p.safety_radius) el_lo = std::max(el_lo, std::acos(dh / p.safety_radius));
-          const double ang = dh > 0 ? detail::best_line_angle(std::atan2(d.y(), d.x()), el_lo, p.max_elevation, f.axis) : 0.0;
+          if (el_lo > el_max) continue;  // the estimate's sphere: no elevation is allowed there
+          const double ang = dh > 0 ? detail::best_line_angle(std::atan2(d.y(), d.x()), el_lo, el_max, f.axis) : 0.0;
           if (ang < thr + tol) ++sc;
         }
       score[std::size_t(i)] = sc;
@@ -285,14 +311,16 @@ inline ViewCeilingResult view_ceiling(const std::vector<ViewCeilingFrame>& clip,
   for (int k = 0; k < K; ++k) {
     const int s = std::min(layers - 1, k / step);
     const int s1 = std::min(layers - 1, s + 1);
-    const double w = s1 == s ? 0.0 : double(k - s * step) / double(step);
+    // Linear in time between the layers' frames: each piece at most vmax (moves <= vmax x the shortest layer gap).
+    const double t0 = clip[std::size_t(s * step)].t, t1 = clip[std::size_t(std::min(K - 1, s1 * step))].t;
+    const double w = s1 == s || !(t1 > t0) ? 0.0 : std::clamp((clip[std::size_t(k)].t - t0) / (t1 - t0), 0.0, 1.0);
     const Eigen::Vector2d q = (1 - w) * node(nodes[std::size_t(s)]) + w * node(nodes[std::size_t(s1)]);
     R.path[std::size_t(k)] = q;
     const ViewCeilingFrame& f = clip[std::size_t(k)];
     if (!f.valid) continue;
     const Eigen::Vector2d d = q - f.centre.head<2>();
     const double dh = d.norm();
-    if (!(dh > 0)) continue;
+    if (!(dh > 0) || dh > p.max_distance) continue;  // outside the model: not counted
     double el_lo = p.min_elevation;
     if (dh < p.safety_radius) el_lo = std::max(el_lo, std::acos(std::min(1.0, dh / p.safety_radius)));
     if (el_lo > p.max_elevation) continue;  // inside the sphere even at the top elevation

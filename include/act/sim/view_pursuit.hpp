@@ -73,7 +73,7 @@ inline ViewCeilingResult view_pursuit(const std::vector<ViewCeilingFrame>& clip,
     }
     if (k + 1 == clip.size()) break;
     const double dt = clip[k + 1].t - f.t;
-    // Steer toward the current view (the last one known when this frame has none).
+    // Steer toward the current view; on a frame without one (or with a vertical axis) it coasts.
     if (f.valid && f.axis.head<2>().norm() > 1e-6) {
       Eigen::Vector2d a = f.axis.head<2>().normalized();
       if (a.dot(x - f.centre.head<2>()) < 0) a = -a;
