@@ -29,7 +29,10 @@
 // tables of the candidates' responses (forecast.hpp, detail::RestStart: every candidate is
 // linear in its displacement), deciding every comparison as the exact sums would, and certifies
 // the winner last (see escape_search.hpp and docs/planning.md); EscapeSearch::sequential
-// (here) certifies every winner in turn (the search before issue 15, the reference).
+// (escape_sequential.hpp) certifies every winner in turn (the search before issue 15, the
+// reference, and the decider when the deferred one gives up). This header is the planner's
+// public API (EscapeSearch, EscapeParams, EscapeStatus, EscapeOutput, EscapePlanner) and the
+// set-up both searches share (candidate directions and lengths, the workspace).
 // The per-call scratch (forecast grids, the tables of one start state, candidates: 50-90 KB)
 // is the planner's workspace, allocated once on the heap by the constructor, not the stack of
 // the calling thread (a flight stack's thread may have a small one); see EscapePlanner.
@@ -44,6 +47,7 @@
 #include <act/planning/closed_form.hpp>
 #include <act/planning/feasibility.hpp>
 #include <act/planning/escape_search.hpp>
+#include <act/planning/escape_sequential.hpp>
 #include <act/planning/forecast.hpp>
 #include <act/planning/safety_sphere.hpp>
 
@@ -134,25 +138,6 @@ struct EscapeOutput {
 };
 
 namespace detail {
-/// One candidate of the sequential search: the min-snap segment (same generator, same start
-/// state up to jerk, rest end) to start + len u in T, facing the subject's predicted position at
-/// its end (or keeping the heading where facing it turns too fast, see dynamics()), with its
-/// forecast samples (squared distances).
-template <typename S>
-struct EscapeCandidate {
-  S len = S(0), T = S(0);
-  Vec3<S> target = Vec3<S>::Zero();
-  MinSnapSegment<S> seg;
-  bool down = false;  ///< heading down (the floor may then stop it, not a shorter one)
-  std::array<S, ForecastGrid<S>::kMaxSamples + 1> d2;  ///< all samples, once `all` is set
-  bool all = false;
-  Vec3<S> end = Vec3<S>::Zero();  ///< the segment's end point (detail::end_point)
-  S last2 = S(0);
-  ClearanceForecast<S> clear;
-  int at = 0;  ///< the forecast sample where it comes closest
-  int ti = 0;  ///< index of T in kT
-};
-
 /// EscapePlanner::plan's per-call scratch (both searches), kept off the caller's stack.
 template <typename S>
 struct EscapeWorkspace {
@@ -262,10 +247,6 @@ class EscapePlanner {
     detail::EscapeWorkspace<S>& ws = *ws_;
     bool any = false;
     detail::EscapeBest<S> best;  // the best candidate so far (both searches rank against it)
-    bool& best_reaches = best.reaches;
-    ClearanceForecast<S>& best_clear = best.clear;
-    S& best_len = best.len;
-    int& best_at = best.at;  // the forecast sample where the best candidate so far comes closest
     // One family from the start, re-targeted per candidate (the same coefficients as a new
     // family, bit for bit; MinSnapFamily::retarget).
     MinSnapFamily<S> fam(start, start.position, start.yaw, EndCondition::rest);
@@ -276,135 +257,15 @@ class EscapePlanner {
     for (auto& t : tau_of) t[0] = S(-1);  // not computed yet
     const int n_dir = kAzimuths * kElevations + 1;
 
-    // One candidate (detail::EscapeCandidate, in the workspace: build() sets every field a
-    // new one would have).
-    using Candidate = detail::EscapeCandidate<S>;
-    auto sample2 = [&](const Candidate& c, int k) {
-      if (!gridded) return detail::clearance_sample2(c.seg, S(0), subjects, p_.horizon, p_.samples, k);
-      return c.all ? c.d2[k] : detail::grid_sample2(c.seg, c.end, grid, k);
-    };
-    auto build = [&](Candidate& c, S len, S T, int ti, const Vec3<S>& u) {
-      c.len = len;
-      c.T = T;
-      c.down = u.z() < S(0);
-      c.target = start.position + len * u;
-      // x, y, z only (the yaw axis is set by dynamics(), facing the subject): the forecast,
-      // the floor and the sampled dynamics need no more, and most candidates stop there.
-      fam.retarget_position(start, c.target);
-      c.seg = fam.at(T);
-      ++out.candidates;
-      c.ti = ti;
-      c.all = false;
-      c.end = detail::end_point(c.seg);
-      c.last2 = sample2(c, p_.samples);
-      c.clear = ClearanceForecast<S>{};  // (a new candidate's; set by full_pass before it is read)
-      c.at = 0;
-    };
-    // Its certified dynamics, facing the subject's predicted position at its end; a yaw rate
-    // too high facing it: the same move keeping the heading (x, y, z and so the forecast
-    // unchanged: each axis is solved on its own, only the yaw axis differs).
-    auto dynamics = [&](Candidate& c) {
-      const Vec3<S> look = filmed.at(c.T) - c.target;
-      const S facing = look.head(2).norm() > S(1e-6) ? std::atan2(look.y(), look.x()) : start.yaw;
-      fam.retarget(start, c.target, facing);
-      c.seg = fam.at(c.T);
-      CheckResult<S> dyn = check_dynamics(c.seg, lim_, depth_);
-      if (dyn.violation == Violation::yaw_rate) {
-        fam.retarget(start, c.target, start.yaw);
-        c.seg = fam.at(c.T);
-        dyn = check_dynamics(c.seg, lim_, depth_);
-      }
-      return dyn.ok();
-    };
-    // Whether candidate c would be chosen over the best so far (`wins`) and stays above the
-    // floor: k_pass; k_lose; k_floor_down (below the floor while heading down: a shorter one
-    // may stay above it). Exact pruning: the minimum over any subset of the forecast's
-    // samples bounds the full minimum from above, and the ranking
-    // (ClearanceForecast::better_than) only grows with the minimum, so a bound U with the
-    // final distance F already decides a loss (rejected(U) implies !wins(full forecast)).
-    // Samples in the order most likely to decide: the final one, the one where the best so
-    // far comes closest, a quarter of them (quick_loss), then all (each stopping as soon as
-    // it decides).
-    auto rejected = [&](const Candidate& c, S U) {  // U >= c's minimum (over a subset of samples)
-      if (U >= wanted) return false;  // it may reach `wanted`: L < best_len here, so it wins
-      if (best_reaches) return true;
-      return U < best_clear.minimum - ClearanceForecast<S>::tie ||
-             (std::sqrt(c.last2) <= best_clear.final && U <= best_clear.minimum + ClearanceForecast<S>::tie);
-    };
-    // Scans samples first, first + step, ... below the last one, lowering the bound U2
-    // (squared); true when it decides a loss. `at` gets the first sample of the lowest value.
-    auto loses = [&](const Candidate& c, S& U2, int first, int step, int& at) {
-      for (int k = first; k < p_.samples; k += step) {
-        const S v = sample2(c, k);
-        if (v < U2) {
-          U2 = v;
-          at = k;
-          if (rejected(c, std::sqrt(U2))) return true;
-        }
-      }
-      return false;
-    };
-    auto wins = [&](S len, const ClearanceForecast<S>& f) {
-      return f.minimum >= wanted ? (!best_reaches || len < best_len) : (!best_reaches && f.better_than(best_clear));
-    };
-    auto quick_loss = [&](const Candidate& c) {  // a loss before the floor check is a loss there too
-      if (c.down) {
-        return !wins(c.len, gridded ? detail::grid_clearance(c.seg, c.end, grid, 4)
-                                : predicted_clearance(c.seg, S(0), subjects, p_.horizon, p_.samples, 4));
-      }
-      S U2 = c.last2;
-      int ignore = 0;
-      if (best_at >= 0) U2 = std::min(U2, sample2(c, best_at));
-      return rejected(c, std::sqrt(U2)) || loses(c, U2, 0, 4, ignore);
-    };
-    auto full_pass = [&](Candidate& c) -> int {  // after !quick_loss(c)
-      if (!above_floor(c.seg)) return c.down ? k_floor_down : k_lose;
-      if (gridded) {  // every sample at once (the same numbers as one by one)
-        if (tau_of[c.ti][0] < S(0))  // the normalised sample times of this duration, once
-          for (int k = 0; k <= grid.samples; ++k) tau_of[c.ti][k] = std::min((S(0) + grid.t[k]) / c.T, S(1));
-        detail::grid_all2(c.seg, tau_of[c.ti], grid, c.d2);
-        c.all = true;
-      }
-      // The full forecast, in sample order (its minimum and the first sample reaching it).
-      S U2 = std::numeric_limits<S>::infinity();
-      int at = p_.samples;
-      if (loses(c, U2, 0, 1, at)) return k_lose;
-      if (c.last2 < U2) at = p_.samples;
-      c.clear.minimum = std::sqrt(std::min(U2, c.last2));
-      c.clear.final = std::sqrt(c.last2);
-      c.at = at;
-      return wins(c.len, c.clear) ? k_pass : k_lose;
-    };
-    // Certifies the clearance c claims over its own duration (which may outlast the horizon):
-    // the sampled minimum over [0, T], never more than asked, with 5 % slack; then c is the best.
-    // The sampled minimum over [0, T] is predicted_clearance(seg, 0, subjects, T, samples) on a
-    // grid of T (every sample at once: the same numbers).
-    detail::ForecastGrid<S>& own = ws.own;
-    auto& own_tau = ws.own_tau;
-    auto& own_d2 = ws.own_d2;
-    auto own_minimum = [&](const Candidate& c) {
-      if (!own.set(subjects, c.T, p_.samples)) return predicted_clearance(c.seg, S(0), subjects, c.T, p_.samples).minimum;
-      for (int k = 0; k <= own.samples; ++k) own_tau[k] = std::min((S(0) + own.t[k]) / c.T, S(1));
-      detail::grid_all2(c.seg, own_tau, own, own_d2);
-      const auto& d2 = own_d2;
-      S best2 = std::numeric_limits<S>::infinity();
-      for (int k = 0; k <= own.samples; ++k) best2 = std::min(best2, d2[k]);
-      return std::sqrt(best2);
-    };
-    auto accept = [&](const Candidate& c) {
-      const S claim = std::min(wanted, own_minimum(c)) * S(0.95);
-      if (!check_clearance(c.seg, subjects, claim, depth_).ok()) return false;
-      any = true;
-      best_reaches = c.clear.minimum >= wanted;
-      best_clear = c.clear;
-      best_len = c.len;
-      best_at = c.at;
-      out.segment = c.seg;
-      out.clearance = c.clear;
-      out.certified_clearance = claim;
-      out.target = c.target;
-      return true;
-    };
+    // The sequential search (escape_sequential.hpp): its candidates are built, ranked and
+    // certified in the workspace; it also certifies the deferred search's last winner (verify).
+    detail::SequentialEscapeSearch<S, N> seq{start,        subjects,    filmed,        wanted,
+                                             p_.horizon,   min_z_,      p_.samples,    depth_,
+                                             lim_,         gridded,     grid,          fam,
+                                             tau_of,       ws.own,      ws.own_tau,    ws.own_d2,
+                                             ws.candidate, best,        any,           out.candidates,
+                                             out.segment,  out.clearance, out.certified_clearance,
+                                             out.target};
     // The directions' sines and cosines, once per process (the same values as computed here).
     struct Trig {
       std::array<S, kAzimuths> caz, saz;
@@ -437,48 +298,6 @@ class EscapePlanner {
       if (u.z() < S(0)) L = std::min(L, std::max(S(0), (start.position.z() - min_z_) / -u.z()));
       return L;
     };
-    // The sequential search (EscapeSearch::sequential, the reference): each forecast winner is
-    // certified before it becomes the best.
-    auto scan = [&] {
-      for (int d = 0; d < n_dir; ++d) {
-        const Vec3<S> u = direction(d);
-        for (int ti = 0; ti < kDurations; ++ti) {
-          const S T = S(kT[ti]);
-          const S L = length(u, T);
-          // Once a candidate reaches `wanted`, only shorter moves can win: L grows with T, so
-          // this direction's longer durations cannot (the pruning keeps unsafe frames cheap).
-          if (best_reaches && L >= best_len) break;
-          // Up to two candidates: length L, then 0.6 L if the first is dynamically infeasible
-          // (or, heading down, below the floor) but would otherwise have been chosen. Decided in
-          // the order that is cheapest but gives the same choice as trying them in turn: the
-          // forecast first (vectorised, a fraction of a certified dynamics check near the
-          // limits, where every candidate is built), a first candidate that loses it stops the
-          // search there whatever its dynamics; then the dynamics.
-          if (!(L > S(1e-3))) continue;
-          Candidate& c0 = ws.candidate[0];
-          build(c0, L, T, ti, u);
-          if (quick_loss(c0)) continue;  // the search stops at c0 here
-          const S L1 = L * S(0.6);
-          const bool has1 = L1 > S(1e-3);
-          int r0 = -1;  // full_pass of c0 (-1: not computed)
-          if (dynamics(c0)) {
-            r0 = full_pass(c0);
-            if (r0 == k_pass) {
-              accept(c0);
-              continue;
-            }
-            if (r0 != k_floor_down || !has1) continue;
-          }
-          if (!has1) continue;
-          Candidate& c1 = ws.candidate[1];
-          build(c1, L1, T, ti, u);
-          if (quick_loss(c1) || !dynamics(c1)) continue;  // c1 could not be chosen, whatever c0's forecast
-          if (r0 < 0) r0 = full_pass(c0);
-          if (r0 == k_lose) continue;  // c0 lost: the search would have stopped before c1
-          if (full_pass(c1) == k_pass) accept(c1);
-        }
-      }
-    };
     // EscapeSearch::deferred (escape_search.hpp): the same candidates in the same order and the
     // same decisions, computed on the tables of detail::RestStart, with the certificates deferred
     // to the last winner (certified here, verify()).
@@ -491,9 +310,9 @@ class EscapePlanner {
     // The last winner, certified on its exact segment (then it is the answer): 1; 0 its
     // dynamics fail, 2 its claimed clearance, -1 the floor (the tables' decision was wrong).
     auto verify = [&](Lin& top) {
-      Candidate& c = ws.candidate[2];
-      build(c, top.len, top.T, top.ti, top.u);
-      if (!above_floor(c.seg)) return -1;
+      detail::EscapeCandidate<S>& c = ws.candidate[2];
+      seq.build(c, top.len, top.T, top.ti, top.u);
+      if (!seq.above_floor(c.seg)) return -1;
       if (!top.exact) {
         std::array<S, detail::ForecastGrid<S>::kMaxSamples + 1>& d2 = ws.verify_d2;
         if (tau_of[top.ti][0] < S(0))
@@ -505,8 +324,8 @@ class EscapePlanner {
       }
       c.clear = top.clear;
       c.at = top.at;
-      if (!dynamics(c)) return 0;
-      return accept(c) ? 1 : 2;
+      if (!seq.dynamics(c)) return 0;
+      return seq.accept(c) ? 1 : 2;
     };
     auto reset_best = [&] {
       any = false;
@@ -523,7 +342,7 @@ class EscapePlanner {
         if (deferred.run(n_dir, direction, length, retries, top) == 0)
           return out.status = EscapeStatus::none_feasible;  // as the sequential search
         const int v = verify(top);
-        if (v == 1) return out.status = best_reaches ? EscapeStatus::found : EscapeStatus::best_effort;
+        if (v == 1) return out.status = best.reaches ? EscapeStatus::found : EscapeStatus::best_effort;
         reset_best();
         ++out.retries;
         if (v < 0 || retries.n == detail::EscapeRetries::kMax) break;
@@ -531,25 +350,12 @@ class EscapePlanner {
       }
       ++out.fallbacks;
     }
-    scan();
+    seq.scan(n_dir, direction, length);
     if (!any) return out.status = EscapeStatus::none_feasible;
-    return out.status = best_reaches ? EscapeStatus::found : EscapeStatus::best_effort;
+    return out.status = best.reaches ? EscapeStatus::found : EscapeStatus::best_effort;
   }
 
  private:
-  static constexpr int k_lose = detail::k_escape_lose, k_pass = detail::k_escape_pass,
-                       k_floor_down = detail::k_escape_floor_down;
-  static int duration_index(S T) noexcept {
-    for (int i = 0; i < kDurations; ++i)
-      if (S(kT[i]) == T) return i;
-    return 0;
-  }
-
-  /// Certified z(t) >= min_z over the segment (Bernstein form, as the other checks).
-  bool above_floor(const MinSnapSegment<S>& seg) const noexcept {
-    return detail::escape_above_floor(seg, min_z_, depth_);
-  }
-
   EscapeParams<S> p_;
   DynamicLimits<S> lim_;
   S min_z_ = S(0.3);

@@ -2,7 +2,7 @@
 // default; escape.hpp) on tabulated rest-end responses, with exact re-checks near ties.
 //
 // Not in the paper; issue 15 item 2 (the escape's worst case on a runner under 50 us p99 with
-// answers as good). The sequential search (escape.hpp) certifies every forecast winner in turn
+// answers as good). The sequential search (escape_sequential.hpp) certifies every forecast winner in turn
 // (a certified dynamics check at the limits, a tangency with deep subdivision, then the
 // certified clearance): inside the sphere ~120 of ~235 candidates in turn beat the best so far
 // and each paid for it. This search ranks first and certifies last, on tables:
@@ -109,7 +109,7 @@ struct EscapeTables {
   std::array<Bernstein<S, 7>, kEscapeDurations> zb;  ///< zero displacement z - min_z, Bernstein
   /// The yaw rate (d/dtau) of the heading-keeping segment at the witness times, and whether a
   /// sample of it is above the limit (then a candidate passes its dynamics only facing the
-  /// subject, see EscapePlanner's dynamics()).
+  /// subject, see SequentialEscapeSearch::dynamics(), escape_sequential.hpp).
   std::array<std::array<S, kW>, kEscapeDurations> yaw0;
   std::array<bool, kEscapeDurations> keep_fails;
   S eps = S(0);  ///< RestStart::error of this start: the margin of every decision on the tables
