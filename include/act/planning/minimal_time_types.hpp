@@ -56,7 +56,8 @@ namespace detail {
 
 /// One family of segments and what makes one feasible: the dynamic limits and, when subjects
 /// are given, their safety spheres (one per subject, each around its own predicted motion;
-/// a constraint each). Both searches below derive from it, so the certificate that decides an
+/// a constraint each). Both searches derive from it (MinimalTimeSearch, minimal_time.hpp;
+/// BranchAndBoundSearch, minimal_time_branch_and_bound.hpp), so the certificate that decides an
 /// answer is the same one.
 template <typename S>
 class SegmentFamilyCheck {
