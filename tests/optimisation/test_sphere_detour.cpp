@@ -61,6 +61,12 @@ int main() {
     ACT_CHECK(bad == 0);
     ACT_CHECK(found >= tried / 3);
   }
+  // 3. NaN input: no detour.
+  {
+    ReplanInput<double> in;
+    in.target_position.x() = std::nan("");
+    ACT_CHECK(!act::optimisation::plan_sphere_detour(in, p).ok);
+  }
   // 4. Another person (issue 14) standing at the lone detour's waypoint: the detour goes around
   //    both (here over the partner) and keeps r_s from both under the dense sampler; one that
   //    ignored `others` would pass through the partner (its path goes through its waypoint).
@@ -85,13 +91,39 @@ int main() {
       ACT_CHECK(dense_two(r, in, p) == Violation::none);
       ACT_CHECK(to_partner >= p.safety_radius);
     }
-    ACT_CHECK(r.ok);  // there is room on the other side
+    ACT_CHECK(r.ok);  // there is room (here over the partner)
   }
-  // 3. NaN input: no detour.
+  // 5. A partner walking across the way, placed on the lone detour's second segment at its
+  //    middle, in time and space: the second segment is certified against the partner where it
+  //    will be after the first (its prediction shifted by T1, as the subject's).
   {
     ReplanInput<double> in;
-    in.target_position.x() = std::nan("");
-    ACT_CHECK(!act::optimisation::plan_sphere_detour(in, p).ok);
+    in.start.position = V3(-5, 0, 2);
+    in.target_position = V3(5, 0, 2);
+    in.subject.position = V3(0, 0.3, 2);
+    const auto a = act::optimisation::plan_sphere_detour(in, p);
+    ACT_CHECK(a.ok);
+    const double tm = a.first.duration() + 0.5 * a.second.duration();
+    SubjectPrediction<double> walker;
+    walker.velocity = V3(0.3, 0, 0);
+    walker.position = a.second.position(0.5 * a.second.duration()) - walker.velocity * tm;
+    ACT_CHECK(in.others.push(walker));
+    const auto r = act::optimisation::plan_sphere_detour(in, p);
+    auto nearest = [&](const act::optimisation::DetourResult& d) {
+      double m = 1e300;
+      for (int k = 0; k <= 2000 && d.ok; ++k) {
+        const double t1 = d.first.duration() * k / 2000, t2 = d.second.duration() * k / 2000;
+        m = std::min({m, (d.first.position(t1) - walker.at(t1)).norm(), (d.second.position(t2) - walker.at(d.first.duration() + t2)).norm()});
+      }
+      return m;
+    };
+    std::printf("detour with a walking partner: ok=%d T1=%.2f T2=%.2f nearest the partner %.3g m (ignoring it: %.2f m)\n", r.ok,
+                r.first.duration(), r.second.duration(), nearest(r), nearest(a));
+    ACT_CHECK(nearest(a) < 0.1);  // the lone detour meets the walker
+    // COBYLA from its sideways guess does not find a way around a walker on its route here
+    // (it stops on a speed violation): the answer is then "no detour", the safe one. What must
+    // hold either way: nothing returned comes within r_s of the walker.
+    ACT_CHECK(!r.ok || (dense_two(r, in, p) == Violation::none && nearest(r) >= p.safety_radius));
   }
   return act::test::finish();
 }

@@ -10,7 +10,9 @@
 //      loses at least floor(1.035 / 0.06) = 17 frames, even knowing the turn in advance: the
 //      estimate (a real path, re-scored exactly) loses >= 17, the bound (>= every path) loses
 //      at most what the estimate loses, and the follower, which only starts at the turn, loses more.
-//   3. Random clips (a wandering centre, an axis that drifts and jumps): bound >= estimate.
+//   3. Random clips (a wandering centre, an axis that drifts and jumps): the bound is >= the
+//      estimate on the same grid and on a finer one (0.05 m, a layer per frame), and the
+//      estimate's path keeps the speed limit and the distance band.
 //   4. Bad input: frames out of order, a valid frame without an axis, bad parameters.
 #include <act/sim/view_ceiling.hpp>
 #include <act/sim/view_pursuit.hpp>
@@ -105,6 +107,18 @@ int main() {
       const auto B = act::sim::view_ceiling(clip, start, params(ViewCeilingMode::bound));
       const auto E = act::sim::view_ceiling(clip, start, params(ViewCeilingMode::estimate));
       if (!(B.within >= E.within) || B.frames != E.frames) ++bad;
+      double vpath = 0;
+      for (std::size_t k = 1; k < E.path.size(); ++k)
+        vpath = std::max(vpath, (E.path[k] - E.path[k - 1]).norm() / (clip[k].t - clip[k - 1].t));
+      if (!(vpath <= 1.5 + 1e-9)) ++bad;
+      if (trial % 4 == 0) {  // a finer estimate is a camera path too: still under the bound
+        ViewCeilingParams fine = params(ViewCeilingMode::estimate);
+        fine.cell = 0.05;
+        fine.step_frames = 1;
+        const auto Ef = act::sim::view_ceiling(clip, start, fine);
+        std::printf("random clip %d: bound %ld, estimate %ld, fine estimate %ld of %ld\n", trial, B.within, E.within, Ef.within, B.frames);
+        if (!(B.within >= Ef.within)) ++bad;
+      }
     }
     ACT_CHECK(bad == 0);
   }

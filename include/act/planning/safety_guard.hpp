@@ -15,6 +15,9 @@
 // plan's clearance is the minimum over every subject still remembered, and the escape clears
 // them all (EscapePlanner's SubjectSet overload).
 // noexcept, no allocation, bounded work (one EscapePlanner::plan per unsafe frame).
+// Threads: check() is const but writes its EscapePlanner's workspace (escape.hpp), so one guard
+// (and so one Cinematographer / GroupCinematographer) must not be used from two threads at once;
+// each camera loop owns its own.
 #pragma once
 
 #include <act/planning/escape.hpp>
