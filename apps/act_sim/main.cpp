@@ -943,50 +943,49 @@ int main(int argc, char** argv) {
     std::map<std::string, std::array<long, 5>> ceiling;  // set -> frames, bound, estimate, follower, follower without amax
     if (o.ceiling) {
       const fs::path file = out / "ceiling.csv";
-      {
-      std::ofstream cs(file);
-      if (!cs) throw std::runtime_error("cannot open " + file.string() + " for writing");
-      cs << "set,clip,frames,bound_within,estimate_within,follower_within,follower_unlimited_within,bound_fraction,estimate_fraction,"
-            "follower_fraction,follower_unlimited_fraction\n";
-      for (std::size_t i = 0; i < sources.size(); ++i) {
-        const act::sim::ClipReplay& clip = replays[i];
-        std::vector<act::sim::ViewCeilingFrame> cf(clip.size());
-        for (std::size_t k = 0; k < clip.size(); ++k) {
-          cf[k].t = clip.time(k);
-          cf[k].valid = act::centroid(clip.frame(k), cf[k].centre) && best_view_axis(clip.frame(k), cf[k].axis);
+      {  // closed before WrittenFiles::add, which counts only what is on disk
+        auto cs = act::sim::detail::open_out(file);  // the writers' open: its error names the file
+        cs << "set,clip,frames,bound_within,estimate_within,follower_within,follower_unlimited_within,bound_fraction,estimate_fraction,"
+              "follower_fraction,follower_unlimited_fraction\n";
+        for (std::size_t i = 0; i < sources.size(); ++i) {
+          const act::sim::ClipReplay& clip = replays[i];
+          std::vector<act::sim::ViewCeilingFrame> cf(clip.size());
+          for (std::size_t k = 0; k < clip.size(); ++k) {
+            cf[k].t = clip.time(k);
+            cf[k].valid = act::centroid(clip.frame(k), cf[k].centre) && best_view_axis(clip.frame(k), cf[k].axis);
+          }
+          double pitch = 0;
+          const Eigen::Vector3d start = act::sim::initial_state(clip.frame(0), sp.initial, pitch).position;
+          act::sim::ViewCeilingParams cp;
+          cp.max_speed = o.vmax;
+          cp.safety_radius = o.safety_radius;
+          cp.min_elevation = -o.pitch_max_deg * kDeg;
+          cp.max_elevation = -o.pitch_min_deg * kDeg;
+          cp.mode = act::sim::ViewCeilingMode::bound;
+          const auto B = act::sim::view_ceiling(cf, start, cp);
+          cp.mode = act::sim::ViewCeilingMode::estimate;
+          const auto E = act::sim::view_ceiling(cf, start, cp);
+          act::sim::ViewPursuitParams fp;
+          fp.max_speed = o.vmax;
+          fp.max_acceleration = o.amax;
+          fp.radius = o.r0;
+          fp.safety_radius = o.safety_radius;
+          fp.min_elevation = cp.min_elevation;
+          fp.max_elevation = cp.max_elevation;
+          const auto P = act::sim::view_pursuit(cf, start, fp);
+          fp.max_acceleration = std::numeric_limits<double>::infinity();
+          const auto U = act::sim::view_pursuit(cf, start, fp);
+          auto& acc = ceiling[sources[i].first];
+          acc[0] += B.frames;
+          acc[1] += B.within;
+          acc[2] += E.within;
+          acc[3] += P.within;
+          acc[4] += U.within;
+          cs << sources[i].first << ',' << sources[i].second.name << ',' << B.frames << ',' << B.within << ',' << E.within << ','
+             << P.within << ',' << U.within << ',' << B.fraction() << ',' << E.fraction() << ',' << P.fraction() << ','
+             << U.fraction() << '\n';
         }
-        double pitch = 0;
-        const Eigen::Vector3d start = act::sim::initial_state(clip.frame(0), sp.initial, pitch).position;
-        act::sim::ViewCeilingParams cp;
-        cp.max_speed = o.vmax;
-        cp.safety_radius = o.safety_radius;
-        cp.min_elevation = -o.pitch_max_deg * kDeg;
-        cp.max_elevation = -o.pitch_min_deg * kDeg;
-        cp.mode = act::sim::ViewCeilingMode::bound;
-        const auto B = act::sim::view_ceiling(cf, start, cp);
-        cp.mode = act::sim::ViewCeilingMode::estimate;
-        const auto E = act::sim::view_ceiling(cf, start, cp);
-        act::sim::ViewPursuitParams fp;
-        fp.max_speed = o.vmax;
-        fp.max_acceleration = o.amax;
-        fp.radius = o.r0;
-        fp.safety_radius = o.safety_radius;
-        fp.min_elevation = cp.min_elevation;
-        fp.max_elevation = cp.max_elevation;
-        const auto P = act::sim::view_pursuit(cf, start, fp);
-        fp.max_acceleration = std::numeric_limits<double>::infinity();
-        const auto U = act::sim::view_pursuit(cf, start, fp);
-        auto& acc = ceiling[sources[i].first];
-        acc[0] += B.frames;
-        acc[1] += B.within;
-        acc[2] += E.within;
-        acc[3] += P.within;
-        acc[4] += U.within;
-        cs << sources[i].first << ',' << sources[i].second.name << ',' << B.frames << ',' << B.within << ',' << E.within << ','
-           << P.within << ',' << U.within << ',' << B.fraction() << ',' << E.fraction() << ',' << P.fraction() << ','
-           << U.fraction() << '\n';
       }
-      }  // closed: WrittenFiles::add counts only what is on disk
       written.add(file);
     }
 
