@@ -97,7 +97,7 @@ bool escape_ok(const pl::DroneState<double>& start, const pl::SubjectPrediction<
                   seg.acceleration(t).norm(), seg.yaw_rate(t));
       ok = false;
     }
-    if (seg.position(t).z() < kFloor - 1e-9) {
+    if (seg.position(t).z() < e.floor - 1e-9) {
       std::printf("  below the floor at t = %.3f\n", t);
       ok = false;
     }
@@ -245,6 +245,47 @@ int main() {
     ACT_CHECK(sh == pl::EscapeStatus::found || sh == pl::EscapeStatus::best_effort);
     ACT_CHECK(high.min_z() == 1.4);
     for (int k = 0; k <= 400; ++k) ACT_CHECK(eh.segment.position(eh.segment.duration() * k / 400.0).z() >= 1.4 - 1e-9);
+    ACT_CHECK(eh.floor == 1.4);
+    // Starting below the floor (act_onboard --cameras sim, a CI run: the re-planned segments had
+    // dipped to 0.74 m under the 0.8 m floor; this is that frame's reference state and the
+    // guard's prediction of a walker 3.4 m away coming at 1 m/s): with the floor held absolute no
+    // candidate qualified (none_feasible, 57 frames in a row) and the drone flew on into the
+    // walker (0.67 m in one run). The second search (floor_slack lower) gets it out.
+    {
+      const pl::EscapePlanner<double> onboard(p, lim, 0.8);
+      pl::DroneState<double> ds;
+      ds.position = Vec3(0.26035735003437899, -0.02484747283231473, 0.73873629593699275);
+      ds.velocity = Vec3(-0.7083495304397085, -0.4447955013344122, -0.026088919331067925);
+      ds.acceleration = Vec3(-0.84579998173895687, 0.55864116292440325, 0.073269996805458537);
+      ds.jerk = Vec3(0.57390606730059945, 0.9024873454035649, -0.031400857288538794);
+      ds.yaw = 1.4594130765095035;
+      ds.yaw_rate = -0.44687235199000602;
+      ds.yaw_acceleration = -0.14389614797777481;
+      ds.yaw_jerk = 0.35877813517658674;
+      pl::SubjectPrediction<double> walker;
+      walker.position = Vec3(0.17328946728790395, 3.3340440230807675, 0.82995417287312379);
+      walker.velocity = Vec3(0.10245772310901945, -0.99445633552256707, -0.16351645971457424);
+      pl::EscapeOutput<double> eb;
+      const auto sb = onboard.plan(ds, walker, wanted, eb);
+      const double floor = 0.8 - p.floor_slack;
+      const double stay = pl::predicted_clearance(ds.position, walker, p.horizon).minimum;
+      std::printf("below the floor (z %.3f m, floor 0.8 m): escape %s, floor kept %.3f m, predicted %.3f m (hovering %.3f m)\n",
+                  ds.position.z(), pl::to_string(sb).data(), eb.floor, eb.clearance.minimum, stay);
+      ACT_CHECK(sb == pl::EscapeStatus::found);
+      ACT_CHECK_NEAR(eb.floor, floor, 1e-12);
+      ACT_CHECK(eb.clearance.minimum >= wanted && stay < rs);
+      double lowest = 1e9;
+      for (int k = 0; k <= 400; ++k) lowest = std::min(lowest, eb.segment.position(eb.segment.duration() * k / 400.0).z());
+      ACT_CHECK(lowest >= floor - 1e-9);
+      // The same frame 0.4 m higher: the escape stays above the floor itself.
+      pl::DroneState<double> above = ds;
+      above.position.z() = 1.2;
+      ACT_CHECK(onboard.plan(above, walker, wanted, eb) == pl::EscapeStatus::found && eb.floor == 0.8);
+      // floor_slack 0: the floor is absolute, and nothing passes (the behaviour before).
+      pl::EscapeParams<double> hard = p;
+      hard.floor_slack = 0;
+      ACT_CHECK(pl::EscapePlanner<double>(hard, lim, 0.8).plan(ds, walker, wanted, eb) == pl::EscapeStatus::none_feasible);
+    }
   }
 
   // 3. Random starts (moving, within the limits) and subjects (anywhere within 6 m, up to 5 m/s):
@@ -255,7 +296,7 @@ int main() {
   {
     std::mt19937 rng(20261214);
     std::uniform_real_distribution<double> u(-1, 1);
-    int found = 0, best = 0, none = 0, bad = 0, same = 0, as_good = 0, worse = 0, fallbacks = 0, retried = 0;
+    int found = 0, best = 0, none = 0, bad = 0, same = 0, as_good = 0, worse = 0, fallbacks = 0, retried = 0, lowered = 0;
     pl::EscapeParams<double> ps = p;
     ps.search = pl::EscapeSearch::sequential;
     const pl::EscapePlanner<double> sequential(ps, lim, kFloor);
@@ -302,10 +343,14 @@ int main() {
         continue;
       }
       (st == pl::EscapeStatus::found ? found : best)++;
-      if (!escape_ok(d, s, e, lim) && ++bad <= 3) std::printf("  case %d failed\n", i);
+      lowered += e.floor < kFloor;
+      // The floor is kFloor, or floor_slack below it when nothing stays above kFloor.
+      if ((!escape_ok(d, s, e, lim) || !(e.floor == kFloor || e.floor == kFloor - p.floor_slack)) && ++bad <= 3)
+        std::printf("  case %d failed\n", i);
     }
     const long allocs = act::test::allocations() - a0;
-    std::printf("random: %d found, %d best effort, %d none feasible, %d bad, %ld allocations\n", found, best, none, bad, allocs);
+    std::printf("random: %d found, %d best effort (%d of these escapes with the floor %.1f m lower), %d none feasible, %d bad, %ld allocations\n",
+                found, best, lowered, p.floor_slack, none, bad, allocs);
     std::printf("deferred vs sequential search: %d identical, %d different but as good, %d worse (ran again after a "
                 "failed last winner %d times, the sequential one decided %d)\n",
                 same, as_good, worse, retried, fallbacks);

@@ -91,6 +91,14 @@ struct EscapeParams {
   /// (a refiner that has lost the subject, a tracker that has dropped it).
   S subject_memory = S(1);
   S hysteresis = S(0.02);  ///< m: SafetyGuard escapes only when that gains at least this much clearance
+  /// m: when no candidate stays above the floor min_z (a start below it, or one heading under it
+  /// faster than a rest-end segment can stop: a low handover, a re-planned segment that dipped,
+  /// a tracking excursion), the search runs again with the floor min_z - this. An absolute floor
+  /// refused every candidate exactly when a subject came at the drone (CI: act_onboard --cameras
+  /// sim at 1.90 m of a walker, 0.67 m in one run); a drone 0.2 m lower beats one in the
+  /// subject's way. The owner's min_z minus this is still a floor it can live with (act_onboard:
+  /// 0.8 - 0.2 m, above its 0.5 m geofence floor). 0: the floor is absolute.
+  S floor_slack = S(0.2);
   EscapeSearch search = EscapeSearch::deferred;
 
   void validate() const {
@@ -105,6 +113,8 @@ struct EscapeParams {
       throw InvalidParameter("escape.subject_memory", "must be finite and >= 0");
     if (!(hysteresis >= S(0)) || !std::isfinite(hysteresis))
       throw InvalidParameter("escape.hysteresis", "must be finite and >= 0");
+    if (!(floor_slack >= S(0)) || !std::isfinite(floor_slack))
+      throw InvalidParameter("escape.floor_slack", "must be finite and >= 0");
   }
 };
 
@@ -135,6 +145,9 @@ struct EscapeOutput {
   int candidates = 0;                   ///< segments evaluated
   int fallbacks = 0;                    ///< deferred search: 1 when the sequential search had to decide
   int retries = 0;                      ///< deferred search: runs again after a last winner failed its certificate
+  /// m, W: the floor the candidates were held to: min_z, or min_z - floor_slack when none
+  /// passed above min_z (EscapeParams::floor_slack).
+  S floor = S(0);
 };
 
 namespace detail {
@@ -182,7 +195,8 @@ class EscapePlanner {
   static constexpr const double (&kT)[kDurations] = detail::kEscapeT;  ///< 0.6, 0.9, 1.3, 1.6, 2.0, 2.5, 3.0
 
   /// `min_z` (m, W): the lowest point an escape may reach, the floor of whoever owns the
-  /// planner (the cinematographer's viewpoint.ground_z + viewpoint.min_height).
+  /// planner (the cinematographer's viewpoint.ground_z + viewpoint.min_height); less
+  /// EscapeParams::floor_slack when no escape stays above it.
   explicit EscapePlanner(const EscapeParams<S>& p = {}, const DynamicLimits<S>& limits = {}, S min_z = S(0.3),
                          int certify_depth = 20)
       : p_(p), lim_(limits), min_z_(min_z), depth_(certify_depth) {
@@ -217,11 +231,28 @@ class EscapePlanner {
   /// The escape from every subject of `subjects` (see the file comment): the clearance of a
   /// candidate is its distance to the nearest subject; element 0 is the one it keeps facing.
   /// An empty set: invalid_input.
+  /// The floor: min_z first. When no candidate passes there (none_feasible) the search runs
+  /// once more with the floor min_z - floor_slack (EscapeParams says why);
+  /// out.floor is the floor of the answer, out.candidates counts both searches.
   template <int N>
   EscapeStatus plan(const DroneState<S>& start, const SubjectSet<S, N>& subjects, S wanted,
                     EscapeOutput<S>& out) const noexcept {
     static_assert(N <= kMaxSubjects, "at most kMaxSubjects subjects");
+    const EscapeStatus st = search(start, subjects, wanted, min_z_, out);
+    if (st != EscapeStatus::none_feasible || !(p_.floor_slack > S(0))) return st;
+    const int first = out.candidates;
+    search(start, subjects, wanted, min_z_ - p_.floor_slack, out);
+    out.candidates += first;
+    return out.status;
+  }
+
+ private:
+  /// One search with the floor `floor` (m, W): every candidate returned stays above it.
+  template <int N>
+  EscapeStatus search(const DroneState<S>& start, const SubjectSet<S, N>& subjects, S wanted, S floor,
+                      EscapeOutput<S>& out) const noexcept {
     out = EscapeOutput<S>{};
+    out.floor = floor;
     if (!start.all_finite() || subjects.empty() || !subjects.all_finite() || !std::isfinite(wanted))
       return out.status = EscapeStatus::invalid_input;
     // Away from the nearest subject in the horizontal plane; if it is right above or
@@ -260,7 +291,7 @@ class EscapePlanner {
     // The sequential search (escape_sequential.hpp): its candidates are built, ranked and
     // certified in the workspace; it also certifies the deferred search's last winner (verify).
     detail::SequentialEscapeSearch<S, N> seq{start,        subjects,    filmed,        wanted,
-                                             p_.horizon,   min_z_,      p_.samples,    depth_,
+                                             p_.horizon,   floor,       p_.samples,    depth_,
                                              lim_,         gridded,     grid,          fam,
                                              tau_of,       ws.own,      ws.own_tau,    ws.own_d2,
                                              ws.candidate, best,        any,           out.candidates,
@@ -295,7 +326,7 @@ class EscapePlanner {
       S L = p_.length_fraction * std::min(lim_.max_acceleration * T * T / S(7.513), lim_.max_speed * T / S(2.1875)) +
             std::max(S(0), start.velocity.dot(u)) * T * S(0.5);
       if (u.z() > S(0)) L = std::min(L, p_.max_climb / u.z());
-      if (u.z() < S(0)) L = std::min(L, std::max(S(0), (start.position.z() - min_z_) / -u.z()));
+      if (u.z() < S(0)) L = std::min(L, std::max(S(0), (start.position.z() - floor) / -u.z()));
       return L;
     };
     // EscapeSearch::deferred (escape_search.hpp): the same candidates in the same order and the
@@ -303,7 +334,7 @@ class EscapePlanner {
     // to the last winner (certified here, verify()).
     const bool limited = std::isfinite(lim_.max_speed) && std::isfinite(lim_.max_acceleration);
     using Lin = detail::TabulatedCandidate<S>;
-    detail::DeferredEscapeSearch<S, N> deferred{start,     subjects, wanted, p_.horizon, min_z_, p_.samples,
+    detail::DeferredEscapeSearch<S, N> deferred{start,     subjects, wanted, p_.horizon, floor,  p_.samples,
                                                 depth_,    lim_,     resp_,  grid,       fam,    ws.tables,
                                                 tau_of,    best,     out.candidates};
     detail::EscapeRetries retries;
@@ -355,7 +386,6 @@ class EscapePlanner {
     return out.status = best.reaches ? EscapeStatus::found : EscapeStatus::best_effort;
   }
 
- private:
   EscapeParams<S> p_;
   DynamicLimits<S> lim_;
   S min_z_ = S(0.3);
