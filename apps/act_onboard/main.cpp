@@ -140,6 +140,7 @@ struct Options {
   bool no_realtime = false;
   act_onboard::CamerasOptions cam;  // --cameras ...: the perception thread (empty: the MoCap truth)
   double perception_timeout = 0.5;
+  double tracking_allowance = 0.3;  // m over r_s: the sphere the plans keep covers the vehicle, not only its reference
 };
 
 // What the two loops exchange. The camera loop locks; the control loop only try-locks.
@@ -189,6 +190,10 @@ class CameraLoop {
     cin::CinematographerParams<double> p;  // the paper's values, act's retreat and escape
     p.viewpoint.ground_z = 0;              // W's origin is home, on the ground
     p.viewpoint.min_height = std::max(p.viewpoint.min_height, o.fence_min_alt + 0.3);  // inside the geofence
+    // The planner certifies r_s on the reference; the vehicle flies it to within its tracking
+    // error (the simulated PX4 here: p99 0.22 m, up to 0.15 m toward a walker in CI runs), so the
+    // sphere the plans keep is r_s plus that allowance (docs/onboard.md, "Safety sphere").
+    p.planning.safety_radius += o.tracking_allowance;
     return p;
   }
 
@@ -393,6 +398,9 @@ class CameraLoop {
     }
     row.gimbal_pitch = out.gimbal_pitch;
     row.gimbal_yaw = out.gimbal_yaw;
+    row.guard = out.guard;
+    row.predicted_clearance = out.predicted_clearance;
+    row.escape_status = out.escape_status;
     if (partner_clip_ != nullptr) {
       partner_clip_->pose_at(std::max(0.0, now - snap.filming_started), raw_);
       placement_.apply(raw_, partner_now_);
@@ -487,6 +495,9 @@ int main(int argc, char** argv) {
   app.add_option("--geofence-radius", o.fence_radius, "m from home")->check(act::apps::finite_range(1.0, 10000.0, "m"));
   app.add_option("--geofence-max-alt", o.fence_max_alt, "m above home")->check(act::apps::finite_range(1.0, 1000.0, "m"));
   app.add_option("--geofence-min-alt", o.fence_min_alt, "m above home (act's viewpoints stay 0.3 m above it)")->check(act::apps::finite_range(0.0, 100.0, "m"));
+  app.add_option("--tracking-allowance", o.tracking_allowance,
+                 "m added to the 2 m safety sphere the plans keep: how far the vehicle may be from its reference (summary.json tracking_error_m)")
+      ->check(act::apps::finite_range(0.0, 0.9, "m"));
   app.add_option("--low-battery", o.low_battery, "Land at or below this fraction of battery (SYS_STATUS)")->check(act::apps::finite_range(0.0, 0.99));
   app.add_option("--subject-hold-after", o.hold_after, "s without the subject before holding")->check(act::apps::finite_range(0.1, 60.0, "s"));
   app.add_option("--subject-lost-after", o.lost_after, "s without the subject before landing")->check(act::apps::finite_range(0.2, 600.0, "s"));
@@ -681,6 +692,7 @@ int main(int argc, char** argv) {
     }
     ob::MavlinkConnection& link = *connection;
     OnboardLog log(o.log_dir, film_s, now_s());  // the directory was checked at parse; created now
+    log.set_tracking_allowance(o.tracking_allowance);
 
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);

@@ -16,6 +16,7 @@
 #include <sys/resource.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -34,6 +35,11 @@ struct FrameRow {
   double distance = std::numeric_limits<double>::quiet_NaN();
   double angle_deg = std::numeric_limits<double>::quiet_NaN();
   double gimbal_pitch = 0, gimbal_yaw = 0;
+  // The look-ahead of the frame's update (safety_guard.hpp): its verdict, the plan's predicted
+  // clearance (m) and, when an escape was searched, why it was or was not found.
+  act::planning::GuardVerdict guard = act::planning::GuardVerdict::no_subject;
+  double predicted_clearance = std::numeric_limits<double>::quiet_NaN();
+  act::planning::EscapeStatus escape_status = act::planning::EscapeStatus::invalid_input;
   // --partner-clip: the partner's true centre and distance (telemetry), and the tracker's ids
   // given to the subject's and the partner's detections (-1: none, or labelled input).
   Eigen::Vector3d partner = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
@@ -65,6 +71,8 @@ class OnboardLog {
   void add_frame(const FrameRow& r) { frames_.push_back(r); }
   /// --partner-clip: frames.csv gets the partner's columns.
   void set_pair(bool pair) { pair_ = pair; }
+  /// m: what the plans keep over r_s for the vehicle's tracking error (reported with it).
+  void set_tracking_allowance(double m) { tracking_allowance_ = m; }
   void add_setpoint(double t) { setpoints_.push_back(t); }
   /// A block of summary.json written by another part (the cameras' "perception").
   void set_block(const std::string& key, nlohmann::json v) { blocks_[key] = std::move(v); }
@@ -74,6 +82,17 @@ class OnboardLog {
     for (const FrameRow& r : frames_)
       if (std::isfinite(r.distance)) m = std::min(m, r.distance);
     return m;
+  }
+  /// |estimate - reference| (m) over the frames the session was in control: how well the
+  /// vehicle flies the plan, against --tracking-allowance (p50, p99, max; NaN when none).
+  std::array<double, 3> tracking_error() const {
+    std::vector<double> e;
+    for (const FrameRow& r : frames_)
+      if (act::onboard::in_control(r.state) && r.reference.allFinite() && r.drone.allFinite())
+        e.push_back((r.drone - r.reference).norm());
+    if (e.empty()) return {std::nan(""), std::nan(""), std::nan("")};
+    std::sort(e.begin(), e.end());
+    return {e[e.size() / 2], e[std::min(e.size() - 1, e.size() * 99 / 100)], e.back()};
   }
   double within30() const {
     long n = 0, w = 0;
@@ -139,6 +158,14 @@ class OnboardLog {
                         {"frame", "W: ENU, origin at home_ned (the autopilot's local NED) on the ground"}};
     }
     j["min_distance_telemetry_m"] = frames_.empty() ? json(nullptr) : json(min_distance());
+    {
+      const std::array<double, 3> te = tracking_error();
+      auto num = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+      j["tracking_error_m"] = {{"p50", num(te[0])}, {"p99", num(te[1])}, {"max", num(te[2])},
+                               {"allowance", tracking_allowance_},
+                               {"meaning", "|telemetry position - plan reference| while in control; the plans keep "
+                                           "r_s + allowance from the subject (--tracking-allowance)"}};
+    }
     const double w30 = within30();
     j["within30_telemetry"] = std::isfinite(w30) ? json(w30) : json(nullptr);
     j["frames"] = frames_.size();
@@ -167,15 +194,16 @@ class OnboardLog {
 
     std::ofstream f(fs::path(dir_) / "frames.csv");
     f << "t,clip_t,state,status,plan_status,drone_x,drone_y,drone_z,ref_x,ref_y,ref_z,subject_x,subject_y,subject_z,"
-         "distance_m,angle_to_best_view_deg,gimbal_pitch,gimbal_yaw"
+         "distance_m,angle_to_best_view_deg,gimbal_pitch,gimbal_yaw,guard,predicted_clearance_m,escape_status"
       << (pair_ ? ",partner_x,partner_y,partner_z,partner_distance_m,subject_track_id,partner_track_id\n" : "\n");
     char buf[512];
     for (const FrameRow& r : frames_) {
-      std::snprintf(buf, sizeof buf, "%.4f,%.4f,%s,%s,%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.3f,%.4f,%.4f",
+      std::snprintf(buf, sizeof buf, "%.4f,%.4f,%s,%s,%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.3f,%.4f,%.4f,%s,%.4f,%s",
                     r.t, r.clip_t, std::string(to_string(r.state)).c_str(), std::string(to_string(r.status)).c_str(),
                     act::planning::to_string(r.plan_status).data(), r.drone.x(), r.drone.y(), r.drone.z(), r.reference.x(),
                     r.reference.y(), r.reference.z(), r.subject.x(), r.subject.y(), r.subject.z(), r.distance,
-                    r.angle_deg, r.gimbal_pitch, r.gimbal_yaw);
+                    r.angle_deg, r.gimbal_pitch, r.gimbal_yaw, act::planning::to_string(r.guard).data(),
+                    r.predicted_clearance, act::planning::to_string(r.escape_status).data());
       f << buf;
       if (pair_) {
         std::snprintf(buf, sizeof buf, ",%.4f,%.4f,%.4f,%.4f,%d,%d", r.partner.x(), r.partner.y(), r.partner.z(),
@@ -199,6 +227,7 @@ class OnboardLog {
   nlohmann::json blocks_ = nlohmann::json::object();
   act::sim::ClipPlacement placement_;
   bool placed_ = false, pair_ = false;
+  double tracking_allowance_ = 0;
   double filming_started_ = -1;
   double t_begin_ = 0;
 };
