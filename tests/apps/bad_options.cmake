@@ -218,6 +218,8 @@ set(cases
   "act_onboard|--geofence-radius|--geofence-radius|0"
   "act_onboard|--geofence-max-alt|--geofence-max-alt|nan"
   "act_onboard|--geofence-min-alt|--geofence-min-alt|-1"
+  "act_onboard|--tracking-allowance|--tracking-allowance|1.5"
+  "act_onboard|--tracking-allowance|--tracking-allowance|nan"
   "act_onboard|geofence.max_altitude_m|--geofence-min-alt|40|--geofence-max-alt|30"
   "act_onboard|--low-battery|--low-battery|1.5"
   "act_onboard|--subject-hold-after|--subject-hold-after|0"
