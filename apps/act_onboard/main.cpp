@@ -141,6 +141,7 @@ struct Options {
   act_onboard::CamerasOptions cam;  // --cameras ...: the perception thread (empty: the MoCap truth)
   double perception_timeout = 0.5;
   double tracking_allowance = 0.3;  // m over r_s: the sphere the plans keep covers the vehicle, not only its reference
+  double escape_limit_scale = 1;  // an escape's speed / acceleration limits over the filming ones (EscapeParams::limit_scale)
 };
 
 // What the two loops exchange. The camera loop locks; the control loop only try-locks.
@@ -194,6 +195,12 @@ class CameraLoop {
     // error (the simulated PX4 here: p99 0.22 m, up to 0.15 m toward a walker in CI runs), so the
     // sphere the plans keep is r_s plus that allowance (docs/onboard.md, "Safety sphere").
     p.planning.safety_radius += o.tracking_allowance;
+    // Re-planned segments overshoot their targets: certified 0.1 m above the geofence floor, so
+    // the session never refuses one for dipping out of the fence (ReplanParams::min_z).
+    p.planning.min_z = o.fence_min_alt + 0.1;
+    // Getting out of the way may be faster than filming (a brisk walker outpaces 1.5 m/s); opt-in:
+    // with the body-fixed cameras a fast escape can lose the subject (docs/onboard.md).
+    p.escape.limit_scale = o.escape_limit_scale;
     return p;
   }
 
@@ -498,6 +505,9 @@ int main(int argc, char** argv) {
   app.add_option("--tracking-allowance", o.tracking_allowance,
                  "m added to the 2 m safety sphere the plans keep: how far the vehicle may be from its reference (summary.json tracking_error_m)")
       ->check(act::apps::finite_range(0.0, 0.9, "m"));
+  app.add_option("--escape-limit-scale", o.escape_limit_scale,
+                 "An escape's speed and acceleration limits over the filming ones (1.5 m/s, 2.5 m/s^2); 1.5 allows 2.25 m/s, 3.75 m/s^2")
+      ->check(act::apps::finite_range(1.0, 3.0));
   app.add_option("--low-battery", o.low_battery, "Land at or below this fraction of battery (SYS_STATUS)")->check(act::apps::finite_range(0.0, 0.99));
   app.add_option("--subject-hold-after", o.hold_after, "s without the subject before holding")->check(act::apps::finite_range(0.1, 60.0, "s"));
   app.add_option("--subject-lost-after", o.lost_after, "s without the subject before landing")->check(act::apps::finite_range(0.2, 600.0, "s"));

@@ -220,6 +220,7 @@ set(cases
   "act_onboard|--geofence-min-alt|--geofence-min-alt|-1"
   "act_onboard|--tracking-allowance|--tracking-allowance|1.5"
   "act_onboard|--tracking-allowance|--tracking-allowance|nan"
+  "act_onboard|--escape-limit-scale|--escape-limit-scale|0.5"
   "act_onboard|geofence.max_altitude_m|--geofence-min-alt|40|--geofence-max-alt|30"
   "act_onboard|--low-battery|--low-battery|1.5"
   "act_onboard|--subject-hold-after|--subject-hold-after|0"

@@ -66,6 +66,8 @@ using nlohmann::json;
 using V3 = Eigen::Vector3d;
 
 namespace {
+// act_onboard's default --escape-limit-scale: how much faster than filming an escape may fly.
+constexpr double kEscapeScale = 1.0;
 
 // ---- processes ---------------------------------------------------------------------------
 pid_t spawn(const std::vector<std::string>& args, const fs::path& out) {
@@ -431,10 +433,10 @@ void flight(const std::string& clip) {
   ACT_CHECK(max_age <= 0.1);   // every gap act is responsible for
   ACT_CHECK(machine_stalls <= 3);
   ACT_CHECK(min_d >= 2.0);
-  // The plan keeps 1.5 m/s and 2.5 m/s^2; the vehicle's cascade tracks it with a lag and overshoot
-  // (docs/onboard.md: measured tracking margin).
-  ACT_CHECK(max_v <= 1.5 * 1.2);
-  ACT_CHECK(max_a <= 2.5 * 1.6);
+  // The plan keeps 1.5 m/s and 2.5 m/s^2 while filming, the escapes kEscapeScale times that
+  // (--escape-limit-scale); the vehicle's cascade tracks it with a lag and overshoot.
+  ACT_CHECK(max_v <= kEscapeScale * 1.5 * 1.2);
+  ACT_CHECK(max_a <= kEscapeScale * 2.5 * 1.6);
   ACT_CHECK(n_angle > 20 * s.film_duration);
   ACT_CHECK(std::abs(within - sim_within) <= 0.15);
 }
@@ -503,8 +505,8 @@ void flight_pair() {
   ACT_CHECK(f.machine_stalls <= 3);
   ACT_CHECK(f.min_d >= 2.0);
   ACT_CHECK(min_d_partner >= 2.0);
-  ACT_CHECK(f.max_v <= 1.5 * 1.2);
-  ACT_CHECK(f.max_a <= 2.5 * 1.6);
+  ACT_CHECK(f.max_v <= kEscapeScale * 1.5 * 1.2);
+  ACT_CHECK(f.max_a <= kEscapeScale * 2.5 * 1.6);
   ACT_CHECK(n > 20 * s.film_duration);
   ACT_CHECK(both >= 0.95);
   ACT_CHECK(P.value("identity", "") == "subject_tracker");

@@ -145,6 +145,41 @@ int main() {
     ACT_CHECK(e.target.z() > d.position.z());      // over the runner: the way out here
   }
 
+  // 1a. An escape may be faster than filming (EscapeParams::limit_scale, act_onboard 1.5): the
+  //     4.5 m/s runner again, the escape certified against 2.25 m/s and 3.75 m/s^2 keeps more
+  //     clearance than within the paper's limits, and stays within its own.
+  {
+    pl::DroneState<double> d;
+    d.position = Vec3(4, 0, 2.5);
+    d.yaw = M_PI;
+    pl::SubjectPrediction<double> s;
+    s.position = Vec3(0, 0, 1.0);
+    s.velocity = Vec3(4.5, 0, 0);
+    pl::EscapeParams<double> fast = p;
+    fast.limit_scale = 1.5;
+    pl::DynamicLimits<double> lim15 = lim;
+    lim15.max_speed *= 1.5;
+    lim15.max_acceleration *= 1.5;
+    pl::EscapeOutput<double> e1, e15;
+    planner.plan(d, s, wanted, e1);
+    const auto st = pl::EscapePlanner<double>(fast, lim, kFloor).plan(d, s, wanted, e15);
+    const double d1 = dense_clearance(e1.segment, s, p.horizon), d15 = dense_clearance(e15.segment, s, p.horizon);
+    std::printf("runner 4.5 m/s, escape limits x1.5: %s, dense %.3f m (x1: %.3f m)\n", pl::to_string(st).data(), d15, d1);
+    ACT_CHECK(st == pl::EscapeStatus::found || st == pl::EscapeStatus::best_effort);
+    ACT_CHECK(d15 > d1 + 0.1);
+    ACT_CHECK(escape_ok(d, s, e15, lim15));
+    double vmax = 0, amax = 0;  // it does use the extra speed or acceleration
+    for (int k = 0; k <= 2000; ++k) {
+      const double t = e15.segment.duration() * k / 2000.0;
+      vmax = std::max(vmax, e15.segment.velocity(t).norm());
+      amax = std::max(amax, e15.segment.acceleration(t).norm());
+    }
+    std::printf("  its peak speed %.2f m/s, acceleration %.2f m/s^2\n", vmax, amax);
+    ACT_CHECK(vmax > lim.max_speed || amax > lim.max_acceleration);
+    ACT_CHECK_THROWS(pl::EscapePlanner<double>([] { pl::EscapeParams<double> q; q.limit_scale = 0.9; return q; }(), lim),
+                     act::InvalidParameter, "escape.limit_scale");
+  }
+
   // 1b. A call's stack: the per-call scratch (forecast grids, the deferred search's tables,
   //     candidates; 43 KB with one subject, 76 KB with up to four, on the stack before) is the
   //     planner's workspace, so an escape fits a small flight-stack thread: the runner (one

@@ -154,6 +154,50 @@ int main() {
     p.max_duration = p.min_duration;
     ACT_CHECK_THROWS(Replanner<double>(p), act::InvalidParameter, "max_duration");
   }
+  // The floor (ReplanParams::min_z, act's addition; off by default). A drone descending at
+  // 1 m/s, 0.4 m above a target at the 0.8 m floor: the segment overshoots under the target
+  // (as act_onboard's re-plans did, into its geofence); with the floor the planner refuses it
+  // (below_floor) on both timing policies, and the segments it does return stay above it.
+  {
+    ReplanInput<double> in;
+    in.start.position = V3(0, 0, 1.2);
+    in.start.velocity = V3(0.3, 0, -1.0);
+    in.target_position = V3(1.0, 0, 0.8);
+    in.subject.position = V3(10, 0, 1);
+    auto lowest = [](const MinSnapSegment<double>& g) {
+      double m = 1e9;
+      for (int k = 0; k <= 2000; ++k) m = std::min(m, g.position(g.duration() * k / 2000.0).z());
+      return m;
+    };
+    for (TimingPolicy t : {TimingPolicy::paper_stretch, TimingPolicy::minimal_time}) {
+      ReplanParams<double> p;
+      p.timing = t;
+      ReplanOutput<double> free_out, floor_out;
+      const PlanStatus free_st = Replanner<double>(p).update(in, free_out);
+      p.min_z = 0.8;
+      const PlanStatus floor_st = Replanner<double>(p).update(in, floor_out);
+      std::printf("floor, %s: without %s (lowest z %.3f m), with a 0.8 m floor %s\n", to_string(t).data(),
+                  to_string(free_st).data(), has_segment(free_st) ? lowest(free_out.segment) : NAN,
+                  to_string(floor_st).data());
+      ACT_CHECK(has_segment(free_st) && lowest(free_out.segment) < 0.8 - 0.05);
+      ACT_CHECK(floor_st == PlanStatus::below_floor);
+      // Level flight at the floor's height plus 0.5 m: unaffected by it.
+      ReplanInput<double> level = in;
+      level.start.velocity = V3(0.3, 0, 0);
+      level.start.position.z() = level.target_position.z() = 1.3;
+      ACT_CHECK(has_segment(Replanner<double>(p).update(level, floor_out)) && lowest(floor_out.segment) >= 1.3 - 1e-9);
+      // From below the floor the floor is the start's height: a climb back is allowed.
+      ReplanInput<double> low = in;
+      low.start.position.z() = 0.6;
+      low.start.velocity = V3(0.3, 0, 0);
+      ACT_CHECK(has_segment(Replanner<double>(p).update(low, floor_out)) && lowest(floor_out.segment) >= 0.6 - 1e-9);
+    }
+    ReplanParams<double> p;
+    p.min_z = std::numeric_limits<double>::quiet_NaN();
+    ACT_CHECK_THROWS(Replanner<double>(p), act::InvalidParameter, "min_z");
+    p.min_z = std::numeric_limits<double>::infinity();
+    ACT_CHECK_THROWS(Replanner<double>(p), act::InvalidParameter, "min_z");
+  }
   // Paper policy bookkeeping, and minimal_time vs paper on the same random cases:
   // minimal_time succeeds whenever the paper does (its horizon covers 1.2^5 T0), with T no
   // longer; just below the minimal T the segment is certified infeasible.

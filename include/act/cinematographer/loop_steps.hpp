@@ -167,6 +167,7 @@ void replan_to_view(const Params& p, const planning::DroneState<Scalar>& drone,
   }
   const planning::PlanStatus primary = out.plan_status;
   if (p.retreat_on_rejection && (primary == planning::PlanStatus::enters_safety_sphere ||
+                                 primary == planning::PlanStatus::below_floor ||
                                  primary == planning::PlanStatus::infeasible_after_retries ||
                                  primary == planning::PlanStatus::no_feasible_time)) {
     const Vec3 off = drone.position - centre_next;

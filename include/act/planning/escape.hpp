@@ -99,6 +99,14 @@ struct EscapeParams {
   /// subject's way. The owner's min_z minus this is still a floor it can live with (act_onboard:
   /// 0.8 - 0.2 m, above its 0.5 m geofence floor). 0: the floor is absolute.
   S floor_slack = S(0.2);
+  /// The escape's speed and acceleration limits are the planner's (DynamicLimits) times these
+  /// (>= 1): getting out of a subject's way may use more of the vehicle than filming does. A
+  /// brisk walker (1.7 m/s) coming at the drone is faster than the paper's 1.5 m/s, and no
+  /// escape within it keeps r_s (act_onboard --cameras sim: 1.73 m in one of eight runs); the
+  /// re-planner then refuses to plan from the faster state (start_exceeds_limits) until the
+  /// escape has brought the drone to rest. 1: the filming limits (the default: act_sim's
+  /// figures, act_onboard unless --escape-limit-scale; docs/onboard.md says what 1.5 did).
+  S limit_scale = S(1);
   EscapeSearch search = EscapeSearch::deferred;
 
   void validate() const {
@@ -115,6 +123,8 @@ struct EscapeParams {
       throw InvalidParameter("escape.hysteresis", "must be finite and >= 0");
     if (!(floor_slack >= S(0)) || !std::isfinite(floor_slack))
       throw InvalidParameter("escape.floor_slack", "must be finite and >= 0");
+    if (!(limit_scale >= S(1)) || !std::isfinite(limit_scale))
+      throw InvalidParameter("escape.limit_scale", "must be finite and >= 1");
   }
 };
 
@@ -201,6 +211,8 @@ class EscapePlanner {
                          int certify_depth = 20)
       : p_(p), lim_(limits), min_z_(min_z), depth_(certify_depth) {
     p_.validate();
+    lim_.max_speed *= p_.limit_scale;  // the escape's own limits (EscapeParams::limit_scale)
+    lim_.max_acceleration *= p_.limit_scale;
     if (!(limits.max_speed > S(0)) || !(limits.max_acceleration > S(0)))
       throw InvalidParameter("limits", "max_speed and max_acceleration must be > 0");
     if (!std::isfinite(min_z)) throw InvalidParameter("min_z", "must be finite");

@@ -54,13 +54,10 @@ inline constexpr double kEscapeT[kEscapeDurations] = {0.6, 0.9, 1.3, 1.6, 2.0, 2
 /// shorter one may stay above it).
 enum : int { k_escape_lose = 0, k_escape_pass = 1, k_escape_floor_down = 2 };
 
-/// Certified z(t) >= min_z over the segment (Bernstein form, as the other checks).
+/// Certified z(t) >= min_z over the segment (feasibility.hpp's certify_above).
 template <typename S>
 bool escape_above_floor(const MinSnapSegment<S>& seg, S min_z, int depth) noexcept {
-  Bernstein<S, 7> z = to_bernstein<S, 7>(seg.axis(axis_z));
-  for (int i = 0; i <= 7; ++i) z[i] -= min_z;
-  S tau = S(0);
-  return certify_nonnegative<S, 7>(z, S(1e-9), tau, depth) == SignCertificate::nonnegative;
+  return certify_above(seg, min_z, depth);
 }
 
 /// The best candidate so far, the state every ranking decision compares with (both searches).

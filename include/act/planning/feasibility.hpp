@@ -245,4 +245,14 @@ Violation start_violation(const DroneState<S>& s, const DynamicLimits<S>& lim) n
   return Violation::none;
 }
 
+/// Certified z(t) >= min_z over the segment (Bernstein form, as the other checks): the floor
+/// of the escapes (escape.hpp) and of ReplanParams::min_z.
+template <typename S>
+bool certify_above(const MinSnapSegment<S>& seg, S min_z, int depth = 20) noexcept {
+  Bernstein<S, 7> z = to_bernstein<S, 7>(seg.axis(axis_z));
+  for (int i = 0; i <= 7; ++i) z[i] -= min_z;
+  S tau = S(0);
+  return certify_nonnegative<S, 7>(z, S(1e-9), tau, depth) == SignCertificate::nonnegative;
+}
+
 }  // namespace act::planning

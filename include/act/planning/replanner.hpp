@@ -34,7 +34,9 @@
 #include <act/planning/safety_sphere.hpp>
 #include <act/planning/trapezoidal_time.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <string_view>
 
@@ -56,6 +58,7 @@ enum class PlanStatus : unsigned char {
   ok_fallback_brake,         ///< primary failed; braking segment (target not reached)
   infeasible_after_retries,  ///< paper policy: limits still exceeded after max_stretches
   enters_safety_sphere,      ///< the feasible segment comes within r_s of the predicted subject
+  below_floor,               ///< the feasible, safe segment dips under ReplanParams::min_z (act's; off by default)
   no_feasible_time,          ///< minimal_time: no certified-feasible, safe T in the horizon
   start_exceeds_limits,      ///< the current velocity/acceleration/yaw rate is above a limit
   start_inside_sphere,       ///< the drone is already within r_s of the subject (or of one of the others)
@@ -70,6 +73,7 @@ constexpr std::string_view to_string(PlanStatus s) noexcept {
     case PlanStatus::ok_fallback_brake: return "ok_fallback_brake";
     case PlanStatus::infeasible_after_retries: return "infeasible_after_retries";
     case PlanStatus::enters_safety_sphere: return "enters_safety_sphere";
+    case PlanStatus::below_floor: return "below_floor";
     case PlanStatus::no_feasible_time: return "no_feasible_time";
     case PlanStatus::start_exceeds_limits: return "start_exceeds_limits";
     case PlanStatus::start_inside_sphere: return "start_inside_sphere";
@@ -111,6 +115,13 @@ struct ReplanParams {
   S horizon_factor = S(4);    ///< > 1.2^5 = 2.49: the horizon covers every T the paper policy tries
   S time_resolution = S(1e-3);///< s, of the minimal-time search
   int certify_depth = 20;     ///< Bernstein subdivision depth of the certificates
+  /// m, W: the lowest z a segment may reach, certified like the limits (act's addition; -inf,
+  /// the default: no floor, the paper). A segment from a moving start overshoots its target:
+  /// re-planned every frame toward viewpoints at the minimum height, act_onboard's drone dipped
+  /// 0.2-0.3 m under it, into its own geofence (the session refused those segments) and under
+  /// the escapes' floor. From a start below min_z the floor is the start's height (the segment
+  /// may not go lower than where it is).
+  S min_z = -std::numeric_limits<S>::infinity();
 
   /// Throws act::InvalidParameter naming the first bad field.
   void validate() const {
@@ -135,6 +146,8 @@ struct ReplanParams {
       throw InvalidParameter("horizon_factor", "must be finite and >= 1");
     if (!(time_resolution > S(0))) throw InvalidParameter("time_resolution", "must be > 0");
     if (certify_depth < 1 || certify_depth > 30) throw InvalidParameter("certify_depth", "must be in [1, 30]");
+    if (std::isnan(min_z) || min_z == std::numeric_limits<S>::infinity())
+      throw InvalidParameter("min_z", "must be finite or -inf (no floor)");
   }
 };
 
@@ -254,7 +267,7 @@ class Replanner {
       const MinSnapFamily<S> fam(in.start, in.start.position, in.start.yaw, EndCondition::brake);
       const MinimalTimeResult<S> r = search(fam, in, out.initial_duration, false);
       out.checks += r.intervals;
-      if (r.found) {
+      if (r.found && above_floor(in, fam.at(r.duration))) {
         out.segment = fam.at(r.duration);
         out.end = EndCondition::brake;
         return out.status = PlanStatus::ok_fallback_brake;
@@ -306,6 +319,7 @@ class Replanner {
       out.unresolved += r.unresolved;
       if (r.found) {
         out.segment = fam.at(r.duration);
+        if (!above_floor(in, out.segment)) return PlanStatus::below_floor;
         return PlanStatus::ok;
       }
       // Name the reason: what the segment at T0 breaks (dynamics first, then clearance).
@@ -331,6 +345,7 @@ class Replanner {
           record(out, s);
           return PlanStatus::enters_safety_sphere;
         }
+        if (!above_floor(in, seg)) return PlanStatus::below_floor;  // a longer T dips further
         out.segment = seg;
         out.retries = i;
         return i == 0 ? PlanStatus::ok : PlanStatus::ok_after_stretch;
@@ -343,6 +358,12 @@ class Replanner {
       T *= p_.stretch_factor;
       T_yaw = own_yaw ? std::min(T, T_yaw * p_.stretch_factor) : T;
     }
+  }
+
+  /// z(t) >= min(min_z, start z) over the segment, certified (Bernstein form); true without a floor.
+  bool above_floor(const ReplanInput<S>& in, const MinSnapSegment<S>& seg) const noexcept {
+    if (!(p_.min_z > -std::numeric_limits<S>::infinity())) return true;
+    return certify_above(seg, std::min(p_.min_z, in.start.position.z()), p_.certify_depth);
   }
 
   static void record(ReplanOutput<S>& out, const CheckResult<S>& c) noexcept {
