@@ -54,12 +54,6 @@ inline constexpr double kEscapeT[kEscapeDurations] = {0.6, 0.9, 1.3, 1.6, 2.0, 2
 /// shorter one may stay above it).
 enum : int { k_escape_lose = 0, k_escape_pass = 1, k_escape_floor_down = 2 };
 
-/// Certified z(t) >= min_z over the segment (feasibility.hpp's certify_above).
-template <typename S>
-bool escape_above_floor(const MinSnapSegment<S>& seg, S min_z, int depth) noexcept {
-  return certify_above(seg, min_z, depth);
-}
-
 /// The best candidate so far, the state every ranking decision compares with (both searches).
 template <typename S>
 struct EscapeBest {
@@ -182,7 +176,7 @@ struct DeferredEscapeSearch {
     auto wins = [&](S len, const ClearanceForecast<S>& f) {  // EscapePlanner's wins()
       return f.minimum >= wanted ? (!best_reaches || len < best_len) : (!best_reaches && f.better_than(best_clear));
     };
-    auto above_floor = [&](const MinSnapSegment<S>& seg) { return escape_above_floor(seg, min_z, depth); };
+    auto above_floor = [&](const MinSnapSegment<S>& seg) { return certify_above(seg, min_z, depth); };
     const S tie = ClearanceForecast<S>::tie;
     bool best_exact = true;  // best_clear is exact (or the initial -inf)
     int won = 0;

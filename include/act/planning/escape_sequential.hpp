@@ -80,7 +80,7 @@ struct SequentialEscapeSearch {
   Vec3<S>& out_target;                 ///< EscapeOutput::target
 
   /// Certified z(t) >= min_z over the segment (Bernstein form, as the other checks).
-  bool above_floor(const MinSnapSegment<S>& seg) const noexcept { return escape_above_floor(seg, min_z, depth); }
+  bool above_floor(const MinSnapSegment<S>& seg) const noexcept { return certify_above(seg, min_z, depth); }
 
   S sample2(const Candidate& c, int k) noexcept {
     if (!gridded) return clearance_sample2(c.seg, S(0), subjects, horizon, samples, k);

@@ -267,10 +267,13 @@ class Replanner {
       const MinSnapFamily<S> fam(in.start, in.start.position, in.start.yaw, EndCondition::brake);
       const MinimalTimeResult<S> r = search(fam, in, out.initial_duration, false);
       out.checks += r.intervals;
-      if (r.found && above_floor(in, fam.at(r.duration))) {
-        out.segment = fam.at(r.duration);
-        out.end = EndCondition::brake;
-        return out.status = PlanStatus::ok_fallback_brake;
+      if (r.found) {
+        const MinSnapSegment<S> seg = fam.at(r.duration);
+        if (above_floor(in, seg)) {
+          out.segment = seg;
+          out.end = EndCondition::brake;
+          return out.status = PlanStatus::ok_fallback_brake;
+        }
       }
     }
     return out.status = primary;
