@@ -34,6 +34,21 @@ double dense_clearance(const pl::MinSnapSegment<double>& seg, const pl::SubjectP
 
 constexpr double kFloor = 0.3;  // m, W: the escapes' floor given to the planner (ground + min height)
 
+// The runner case (the simulator's start): a drone hovering 4 m ahead of a subject, 1.5 m
+// above its centre, facing it; the subject running at it at `speed`.
+pl::DroneState<double> hovering_ahead() {
+  pl::DroneState<double> d;
+  d.position = Vec3(4, 0, 2.5);
+  d.yaw = M_PI;
+  return d;
+}
+pl::SubjectPrediction<double> runner(double speed) {
+  pl::SubjectPrediction<double> s;
+  s.position = Vec3(0, 0, 1.0);
+  s.velocity = Vec3(speed, 0, 0);
+  return s;
+}
+
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
 #define ACT_TEST_SANITIZED 1
 #elif defined(__has_feature)
@@ -122,12 +137,8 @@ int main() {
   //    escape keeps r_s over the whole horizon; at 4.5 m/s no segment from rest can (a C^3
   //    start at rest ramps its acceleration up), but the escape still gains the most it can.
   for (double speed : {3.0, 4.5}) {
-    pl::DroneState<double> d;
-    d.position = Vec3(4, 0, 2.5);
-    d.yaw = M_PI;
-    pl::SubjectPrediction<double> s;
-    s.position = Vec3(0, 0, 1.0);
-    s.velocity = Vec3(speed, 0, 0);
+    const pl::DroneState<double> d = hovering_ahead();
+    const pl::SubjectPrediction<double> s = runner(speed);
     const double stay = pl::predicted_clearance(d.position, s, p.horizon).minimum;
     pl::EscapeOutput<double> e;
     const auto st = planner.plan(d, s, wanted, e);
@@ -145,16 +156,13 @@ int main() {
     ACT_CHECK(e.target.z() > d.position.z());      // over the runner: the way out here
   }
 
-  // 1a. An escape may be faster than filming (EscapeParams::limit_scale, act_onboard 1.5): the
-  //     4.5 m/s runner again, the escape certified against 2.25 m/s and 3.75 m/s^2 keeps more
-  //     clearance than within the paper's limits, and stays within its own.
+  // 1a. An escape may be faster than filming (EscapeParams::limit_scale; act_onboard's opt-in
+  //     --escape-limit-scale 1.5): the 4.5 m/s runner again, the escape certified against
+  //     2.25 m/s and 3.75 m/s^2 keeps more clearance than within the paper's limits, and stays
+  //     within its own.
   {
-    pl::DroneState<double> d;
-    d.position = Vec3(4, 0, 2.5);
-    d.yaw = M_PI;
-    pl::SubjectPrediction<double> s;
-    s.position = Vec3(0, 0, 1.0);
-    s.velocity = Vec3(4.5, 0, 0);
+    const pl::DroneState<double> d = hovering_ahead();
+    const pl::SubjectPrediction<double> s = runner(4.5);
     pl::EscapeParams<double> fast = p;
     fast.limit_scale = 1.5;
     pl::DynamicLimits<double> lim15 = lim;
@@ -188,12 +196,8 @@ int main() {
   //     Sanitizers enlarge frames: not measured there.
 #ifndef ACT_TEST_SANITIZED
   {
-    pl::DroneState<double> d;
-    d.position = Vec3(4, 0, 2.5);
-    d.yaw = M_PI;
-    pl::SubjectPrediction<double> s;
-    s.position = Vec3(0, 0, 1.0);
-    s.velocity = Vec3(4.5, 0, 0);
+    const pl::DroneState<double> d = hovering_ahead();
+    const pl::SubjectPrediction<double> s = runner(4.5);
     pl::SubjectSet<double, pl::kMaxSubjects> four;
     for (int i = 0; i < pl::kMaxSubjects; ++i) {
       pl::SubjectPrediction<double> o = s;
