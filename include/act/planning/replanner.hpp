@@ -321,8 +321,9 @@ class Replanner {
       out.checks += r.intervals;
       out.unresolved += r.unresolved;
       if (r.found) {
-        out.segment = fam.at(r.duration);
-        if (!above_floor(in, out.segment)) return PlanStatus::below_floor;
+        const MinSnapSegment<S> seg = fam.at(r.duration);
+        if (!above_floor(in, seg)) return PlanStatus::below_floor;  // nothing handed over (as the paper path)
+        out.segment = seg;
         return PlanStatus::ok;
       }
       // Name the reason: what the segment at T0 breaks (dynamics first, then clearance).
