@@ -142,6 +142,8 @@ struct Options {
   double perception_timeout = 0.5;
   double tracking_allowance = 0.3;  // m over r_s: the sphere the plans keep covers the vehicle, not only its reference
   double escape_limit_scale = 1;  // an escape's speed / acceleration limits over the filming ones (EscapeParams::limit_scale)
+  double escape_emergency_scale = 1.5;  // the same, only when the sphere would break otherwise (emergency_limit_scale)
+  std::string heading = "auto";  // the body's yaw: paper, face-subject, auto (face-subject with --cameras)
 };
 
 // What the two loops exchange. The camera loop locks; the control loop only try-locks.
@@ -201,6 +203,20 @@ class CameraLoop {
     // Getting out of the way may be faster than filming (a brisk walker outpaces 1.5 m/s); opt-in:
     // with the body-fixed cameras a fast escape can lose the subject (docs/onboard.md).
     p.escape.limit_scale = o.escape_limit_scale;
+    // ... and when an escape within those limits would still let the subject inside the sphere,
+    // one at these (the vehicle's limits are higher than the filming ones; the subject may leave
+    // the body-fixed cameras' view for a moment, which beats being hit).
+    p.escape.emergency_limit_scale = std::max(o.escape_limit_scale, o.escape_emergency_scale);
+    // The stereo rig that perceives the subject is fixed to the body: with the paper's heading
+    // (the viewpoint's yaw over the segment's time) a walker crossing the view left the rig's
+    // field (yaw 38 deg off the subject's bearing, subject lost at 10-14 s in several
+    // --cameras sim runs); the body then faces the subject on the yaw's own time (act_sim
+    // --heading face-subject). Without cameras (the MoCap truth) the paper's, as act_sim.
+    const bool face = o.heading == "face-subject" || (o.heading == "auto" && !o.cam.cameras.empty());
+    if (face) {
+      p.heading = cin::Heading::face_subject;
+      p.planning.yaw_timing = act::planning::YawTiming::own;
+    }
     return p;
   }
 
@@ -408,6 +424,7 @@ class CameraLoop {
     row.guard = out.guard;
     row.predicted_clearance = out.predicted_clearance;
     row.escape_status = out.escape_status;
+    row.escape_limit_scale = out.escape_limit_scale;
     if (partner_clip_ != nullptr) {
       partner_clip_->pose_at(std::max(0.0, now - snap.filming_started), raw_);
       placement_.apply(raw_, partner_now_);
@@ -508,6 +525,14 @@ int main(int argc, char** argv) {
   app.add_option("--escape-limit-scale", o.escape_limit_scale,
                  "An escape's speed and acceleration limits over the filming ones (1.5 m/s, 2.5 m/s^2); 1.5 allows 2.25 m/s, 3.75 m/s^2")
       ->check(act::apps::finite_range(1.0, 3.0));
+  app.add_option("--escape-emergency-scale", o.escape_emergency_scale,
+                 "The same for an escape only when one within --escape-limit-scale would still let the subject inside the safety sphere (1: never)")
+      ->check(act::apps::finite_range(1.0, 3.0));
+  app.add_option("--heading", o.heading,
+                 "The body's yaw: paper (to the viewpoint's yaw over the segment's time), face-subject (to the subject's "
+                 "bearing on the yaw's own time: body-fixed cameras keep it in view), auto (face-subject with --cameras, "
+                 "else paper)")
+      ->check(act::apps::one_of({"auto", "paper", "face-subject"}));
   app.add_option("--low-battery", o.low_battery, "Land at or below this fraction of battery (SYS_STATUS)")->check(act::apps::finite_range(0.0, 0.99));
   app.add_option("--subject-hold-after", o.hold_after, "s without the subject before holding")->check(act::apps::finite_range(0.1, 60.0, "s"));
   app.add_option("--subject-lost-after", o.lost_after, "s without the subject before landing")->check(act::apps::finite_range(0.2, 600.0, "s"));

@@ -40,6 +40,7 @@ struct FrameRow {
   act::planning::GuardVerdict guard = act::planning::GuardVerdict::no_subject;
   double predicted_clearance = std::numeric_limits<double>::quiet_NaN();
   act::planning::EscapeStatus escape_status = act::planning::EscapeStatus::invalid_input;
+  double escape_limit_scale = 1;  // an escape's limits over the filming ones (> 1: faster than filming)
   // --partner-clip: the partner's true centre and distance (telemetry), and the tracker's ids
   // given to the subject's and the partner's detections (-1: none, or labelled input).
   Eigen::Vector3d partner = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
@@ -169,6 +170,10 @@ class OnboardLog {
     const double w30 = within30();
     j["within30_telemetry"] = std::isfinite(w30) ? json(w30) : json(nullptr);
     j["frames"] = frames_.size();
+    // Frames that escaped faster than filming (--escape-limit-scale, --escape-emergency-scale).
+    j["fast_escape_frames"] = std::count_if(frames_.begin(), frames_.end(), [](const FrameRow& r) {
+      return r.guard == act::planning::GuardVerdict::escape && r.escape_limit_scale > 1;
+    });
     json ev = json::array();
     for (const auto& e : s.events())
       ev.push_back({{"t", e.t}, {"state", std::string(to_string(e.state))}, {"reason", std::string(to_string(e.reason))}});
@@ -194,16 +199,17 @@ class OnboardLog {
 
     std::ofstream f(fs::path(dir_) / "frames.csv");
     f << "t,clip_t,state,status,plan_status,drone_x,drone_y,drone_z,ref_x,ref_y,ref_z,subject_x,subject_y,subject_z,"
-         "distance_m,angle_to_best_view_deg,gimbal_pitch,gimbal_yaw,guard,predicted_clearance_m,escape_status"
+         "distance_m,angle_to_best_view_deg,gimbal_pitch,gimbal_yaw,guard,predicted_clearance_m,escape_status,escape_limit_scale"
       << (pair_ ? ",partner_x,partner_y,partner_z,partner_distance_m,subject_track_id,partner_track_id\n" : "\n");
     char buf[512];
     for (const FrameRow& r : frames_) {
-      std::snprintf(buf, sizeof buf, "%.4f,%.4f,%s,%s,%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.3f,%.4f,%.4f,%s,%.4f,%s",
+      std::snprintf(buf, sizeof buf, "%.4f,%.4f,%s,%s,%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.3f,%.4f,%.4f,%s,%.4f,%s,%.2f",
                     r.t, r.clip_t, std::string(to_string(r.state)).c_str(), std::string(to_string(r.status)).c_str(),
                     act::planning::to_string(r.plan_status).data(), r.drone.x(), r.drone.y(), r.drone.z(), r.reference.x(),
                     r.reference.y(), r.reference.z(), r.subject.x(), r.subject.y(), r.subject.z(), r.distance,
                     r.angle_deg, r.gimbal_pitch, r.gimbal_yaw, act::planning::to_string(r.guard).data(),
-                    r.predicted_clearance, act::planning::to_string(r.escape_status).data());
+                    r.predicted_clearance, act::planning::to_string(r.escape_status).data(),
+                    r.escape_limit_scale);
       f << buf;
       if (pair_) {
         std::snprintf(buf, sizeof buf, ",%.4f,%.4f,%.4f,%.4f,%d,%d", r.partner.x(), r.partner.y(), r.partner.z(),

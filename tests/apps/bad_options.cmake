@@ -221,6 +221,8 @@ set(cases
   "act_onboard|--tracking-allowance|--tracking-allowance|1.5"
   "act_onboard|--tracking-allowance|--tracking-allowance|nan"
   "act_onboard|--escape-limit-scale|--escape-limit-scale|0.5"
+  "act_onboard|--escape-emergency-scale|--escape-emergency-scale|nan"
+  "act_onboard|--heading|--heading|north"
   "act_onboard|geofence.max_altitude_m|--geofence-min-alt|40|--geofence-max-alt|30"
   "act_onboard|--low-battery|--low-battery|1.5"
   "act_onboard|--subject-hold-after|--subject-hold-after|0"

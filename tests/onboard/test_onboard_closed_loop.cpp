@@ -66,8 +66,10 @@ using nlohmann::json;
 using V3 = Eigen::Vector3d;
 
 namespace {
-// act_onboard's default --escape-limit-scale: how much faster than filming an escape may fly.
-constexpr double kEscapeScale = 1.0;
+// act_onboard's default --escape-emergency-scale: how much faster than filming an escape may fly
+// when one within the filming limits would let the subject inside the sphere (its default
+// --escape-limit-scale is 1: every other escape keeps the filming limits).
+constexpr double kEmergencyScale = 1.5;
 
 // ---- processes ---------------------------------------------------------------------------
 pid_t spawn(const std::vector<std::string>& args, const fs::path& out) {
@@ -310,6 +312,12 @@ void check_clock(const Run& r, bool timesync) {
   else ACT_CHECK(err > -0.5e-3 && err < 20e-3);
 }
 
+// The bound on the vehicle's speed and acceleration over the filming limits (1.5 m/s, 2.5 m/s^2):
+// 1, unless act_onboard logged an escape faster than filming (summary.json fast_escape_frames).
+double limit_scale(const Run& r) {
+  return r.summary.value("fast_escape_frames", -1L) > 0 ? kEmergencyScale : 1.0;
+}
+
 // What the vehicle's truth log says about a flight while in offboard (flight_*, cameras_sim).
 struct FlightStats {
   bool judged = false;
@@ -433,10 +441,12 @@ void flight(const std::string& clip) {
   ACT_CHECK(max_age <= 0.1);   // every gap act is responsible for
   ACT_CHECK(machine_stalls <= 3);
   ACT_CHECK(min_d >= 2.0);
-  // The plan keeps 1.5 m/s and 2.5 m/s^2 while filming, the escapes kEscapeScale times that
-  // (--escape-limit-scale); the vehicle's cascade tracks it with a lag and overshoot.
-  ACT_CHECK(max_v <= kEscapeScale * 1.5 * 1.2);
-  ACT_CHECK(max_a <= kEscapeScale * 2.5 * 1.6);
+  // The plan keeps 1.5 m/s and 2.5 m/s^2 while filming, an emergency escape kEmergencyScale
+  // times that; the vehicle's cascade tracks it with a lag and overshoot.
+  std::printf("%s: %ld frames of escapes faster than filming\n", clip.c_str(), r.summary.value("fast_escape_frames", -1L));
+  ACT_CHECK(r.summary.value("fast_escape_frames", -1L) >= 0);
+  ACT_CHECK(max_v <= limit_scale(r) * 1.5 * 1.2);
+  ACT_CHECK(max_a <= limit_scale(r) * 2.5 * 1.6);
   ACT_CHECK(n_angle > 20 * s.film_duration);
   ACT_CHECK(std::abs(within - sim_within) <= 0.15);
 }
@@ -505,8 +515,8 @@ void flight_pair() {
   ACT_CHECK(f.machine_stalls <= 3);
   ACT_CHECK(f.min_d >= 2.0);
   ACT_CHECK(min_d_partner >= 2.0);
-  ACT_CHECK(f.max_v <= kEscapeScale * 1.5 * 1.2);
-  ACT_CHECK(f.max_a <= kEscapeScale * 2.5 * 1.6);
+  ACT_CHECK(f.max_v <= limit_scale(r) * 1.5 * 1.2);
+  ACT_CHECK(f.max_a <= limit_scale(r) * 2.5 * 1.6);
   ACT_CHECK(n > 20 * s.film_duration);
   ACT_CHECK(both >= 0.95);
   ACT_CHECK(P.value("identity", "") == "subject_tracker");
@@ -554,8 +564,10 @@ void cameras_sim() {
       if (lost++ == 0) first_lost = double(e.at("t")) - r.summary.value("filming_started_t", 0.0);
     }
   std::printf("cameras_sim: setpoints %.1f Hz median, largest age %.3f s (%d machine stalls); min distance %.2f m (nearest "
-              "joint %.2f m); within 30 deg %.1f%%; subject lost %ld times (first at %.2f s of filming)\n",
-              f.median_rate, f.max_age, f.machine_stalls, f.min_d, f.min_joint, 100 * f.within, lost, first_lost);
+              "joint %.2f m); within 30 deg %.1f%%; subject lost %ld times (first at %.2f s of filming); max |v| %.2f m/s "
+              "(%ld frames of escapes faster than filming)\n",
+              f.median_rate, f.max_age, f.machine_stalls, f.min_d, f.min_joint, 100 * f.within, lost, first_lost, f.max_v,
+              r.summary.value("fast_escape_frames", -1L));
   std::printf("cameras_sim: perception %ld pairs processed (%.1f Hz of the camera's %.0f Hz), %zu skeletons used; render "
               "%.1f ms/pair; latency capture->skeleton p50 %.1f ms p99 %.1f ms (capture->pair p50 %.1f, rectify %.2f, "
               "detect %.3f, depth %.1f ms); age at use p50 %.1f ms p99 %.1f ms; dropped %s\n",
@@ -569,6 +581,7 @@ void cameras_sim() {
   ACT_CHECK(f.max_age <= 0.1);
   ACT_CHECK(f.machine_stalls <= 3);
   ACT_CHECK(f.min_d >= 2.0);
+  ACT_CHECK(f.max_v <= limit_scale(r) * 1.5 * 1.2);
   ACT_CHECK(lost == 0 || first_lost >= 15.0);  // perception kept the subject while it was in view
   ACT_CHECK(std::isfinite(latency_ms(p, "total", "p50")) && std::isfinite(latency_ms(p, "total", "p99")));
   ACT_CHECK(std::isfinite(latency_ms(p, "age_at_use", "p99")));

@@ -188,6 +188,62 @@ int main() {
                      act::InvalidParameter, "escape.limit_scale");
   }
 
+  // 1a'. The emergency stage (EscapeParams::emergency_limit_scale; act_onboard's default 1.5):
+  //      faster limits only when the escape within the filming ones leaves the forecast inside
+  //      r_s. The 3 m/s runner is escaped within the filming limits (the stage does not run:
+  //      the same answer as without it, limit_scale 1); the 4.5 m/s one is not (x1: inside
+  //      r_s), and the answer is then the x1.5 search's, bit for bit, certified against its
+  //      limits. none_feasible at x1 also goes to the stage.
+  {
+    pl::EscapeParams<double> em = p;
+    em.emergency_limit_scale = 1.5;
+    pl::EscapeParams<double> fast = p;
+    fast.limit_scale = 1.5;
+    const pl::EscapePlanner<double> emergency(em, lim, kFloor), fast_planner(fast, lim, kFloor);
+    pl::DynamicLimits<double> lim15 = lim;
+    lim15.max_speed *= 1.5;
+    lim15.max_acceleration *= 1.5;
+    const pl::DroneState<double> d = hovering_ahead();
+    for (const double speed : {3.0, 4.5}) {
+      const pl::SubjectPrediction<double> s = runner(speed);
+      pl::EscapeOutput<double> e1, ee, e15;
+      const auto st1 = planner.plan(d, s, wanted, e1);
+      const auto ste = emergency.plan(d, s, wanted, ee);
+      fast_planner.plan(d, s, wanted, e15);
+      std::printf("runner %.1f m/s, emergency stage: x1 %s %.3f m -> %s %.3f m at x%.1f, %d candidates (x1: %d)\n", speed,
+                  pl::to_string(st1).data(), e1.clearance.minimum, pl::to_string(ste).data(), ee.clearance.minimum,
+                  ee.limit_scale, ee.candidates, e1.candidates);
+      ACT_CHECK(e1.limit_scale == 1.0);
+      if (e1.clearance.minimum >= rs) {
+        ACT_CHECK(ee.limit_scale == 1.0 && ste == st1 && ee.candidates == e1.candidates);
+        ACT_CHECK(ee.clearance.minimum == e1.clearance.minimum && ee.target == e1.target);
+      } else {
+        ACT_CHECK(ee.limit_scale == 1.5);
+        ACT_CHECK(ee.clearance.minimum == e15.clearance.minimum && ee.target == e15.target);
+        ACT_CHECK(ee.clearance.minimum > e1.clearance.minimum + 0.1);
+        ACT_CHECK(ee.candidates == e1.candidates + e15.candidates);
+        ACT_CHECK(escape_ok(d, s, ee, lim15));
+      }
+      ACT_CHECK(speed < 4 ? e1.clearance.minimum >= rs : e1.clearance.minimum < rs);  // both branches ran
+    }
+    // A start the filming limits cannot certify anything from (faster than them): the stage
+    // finds an escape within its own.
+    pl::DroneState<double> quick = d;
+    quick.velocity = Vec3(0, 2.0, 0);
+    const pl::SubjectPrediction<double> s = runner(3.0);
+    pl::EscapeOutput<double> e1, ee;
+    const auto st1 = planner.plan(quick, s, wanted, e1);
+    const auto ste = emergency.plan(quick, s, wanted, ee);
+    std::printf("moving at 2 m/s (over the filming 1.5): x1 %s -> %s at x%.1f\n", pl::to_string(st1).data(),
+                pl::to_string(ste).data(), ee.limit_scale);
+    ACT_CHECK(st1 == pl::EscapeStatus::none_feasible);
+    ACT_CHECK(ste == pl::EscapeStatus::found || ste == pl::EscapeStatus::best_effort);
+    ACT_CHECK(ee.limit_scale == 1.5 && escape_ok(quick, s, ee, lim15));
+    ACT_CHECK_THROWS(
+        pl::EscapePlanner<double>([] { pl::EscapeParams<double> q; q.emergency_limit_scale = std::nan(""); return q; }(), lim),
+        act::InvalidParameter, "escape.emergency_limit_scale");
+  }
+
   // 1b. A call's stack: the per-call scratch (forecast grids, the deferred search's tables,
   //     candidates; 43 KB with one subject, 76 KB with up to four, on the stack before) is the
   //     planner's workspace, so an escape fits a small flight-stack thread: the runner (one
@@ -331,7 +387,8 @@ int main() {
   //    every escape returned keeps every property; and it allocates nothing. The deferred
   //    search (the default) against the sequential one: the same segment, or one at least as
   //    good (a better status; both found and a move no longer; both best effort and a forecast
-  //    the sequential one does not beat).
+  //    the sequential one does not beat). The emergency stage (x1.5) on the same cases: every
+  //    answer keeps the properties at the limits it reports, none is worse than the x1 answer.
   {
     std::mt19937 rng(20261214);
     std::uniform_real_distribution<double> u(-1, 1);
@@ -339,6 +396,13 @@ int main() {
     pl::EscapeParams<double> ps = p;
     ps.search = pl::EscapeSearch::sequential;
     const pl::EscapePlanner<double> sequential(ps, lim, kFloor);
+    pl::EscapeParams<double> pe = p;
+    pe.emergency_limit_scale = 1.5;
+    const pl::EscapePlanner<double> emergency(pe, lim, kFloor);
+    pl::DynamicLimits<double> lim15 = lim;
+    lim15.max_speed *= 1.5;
+    lim15.max_acceleration *= 1.5;
+    int staged = 0, rescued = 0, em_bad = 0;
     auto rank = [](pl::EscapeStatus st) { return st == pl::EscapeStatus::found ? 2 : st == pl::EscapeStatus::best_effort; };
     const long a0 = act::test::allocations();
     const int n = 3000;
@@ -356,9 +420,19 @@ int main() {
       s.position = d.position + Vec3(6 * u(rng), 6 * u(rng), 0);
       s.position.z() = 1.0;
       s.velocity = Vec3(u(rng), u(rng), 0).normalized() * (5 * std::abs(u(rng)));
-      pl::EscapeOutput<double> e, q;
+      pl::EscapeOutput<double> e, q, em;
       const auto st = planner.plan(d, s, wanted, e);
       const auto sq = sequential.plan(d, s, wanted, q);
+      const auto se = emergency.plan(d, s, wanted, em);
+      if (se == pl::EscapeStatus::none_feasible) {
+        em_bad += st != pl::EscapeStatus::none_feasible;
+      } else {
+        staged += em.limit_scale > 1;
+        rescued += em.clearance.minimum >= rs && (st == pl::EscapeStatus::none_feasible || e.clearance.minimum < rs);
+        const bool worse_than_x1 = st != pl::EscapeStatus::none_feasible && e.clearance.better_than(em.clearance);
+        if ((worse_than_x1 || !escape_ok(d, s, em, em.limit_scale > 1 ? lim15 : lim)) && ++em_bad <= 3)
+          std::printf("  case %d: the emergency stage's answer failed\n", i);
+      }
       fallbacks += e.fallbacks;
       retried += e.retries > 0;
       bool identical = st == sq && e.clearance.minimum == q.clearance.minimum && e.clearance.final == q.clearance.final &&
@@ -393,7 +467,11 @@ int main() {
     std::printf("deferred vs sequential search: %d identical, %d different but as good, %d worse (ran again after a "
                 "failed last winner %d times, the sequential one decided %d)\n",
                 same, as_good, worse, retried, fallbacks);
+    std::printf("emergency stage x1.5: %d answers at x1.5, %d brought from inside r_s (or none) to >= r_s, %d bad\n",
+                staged, rescued, em_bad);
     ACT_CHECK(bad == 0);
+    ACT_CHECK(em_bad == 0);
+    ACT_CHECK(rescued > 0);
     ACT_CHECK(worse == 0);
     ACT_CHECK(same >= n * 95 / 100);
     ACT_CHECK(allocs == 0);

@@ -95,6 +95,7 @@ struct ActiveTrackOutput {
   planning::GuardVerdict guard = planning::GuardVerdict::no_subject;  ///< the look-ahead's verdict
   Scalar predicted_clearance = std::numeric_limits<Scalar>::infinity();  ///< m, of the plan before any escape
   planning::EscapeStatus escape_status = planning::EscapeStatus::invalid_input;  ///< when an escape was searched
+  Scalar escape_limit_scale = 1;  ///< the escape's limits over the filming ones (Cinematographer's Output)
   bool has_segment() const noexcept {
     return status == ActiveTrackStatus::following || status == ActiveTrackStatus::escape;
   }
@@ -146,6 +147,7 @@ class ActiveTrack {
     out.guard = planning::GuardVerdict::no_subject;
     out.predicted_clearance = std::numeric_limits<Scalar>::infinity();
     out.escape_status = planning::EscapeStatus::invalid_input;
+    out.escape_limit_scale = 1;
     if (!reset_) {
       out.status = ActiveTrackStatus::not_reset;
       return;

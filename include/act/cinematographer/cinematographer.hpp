@@ -177,6 +177,9 @@ struct CinematographerOutput {
   planning::GuardVerdict guard = planning::GuardVerdict::no_subject;
   Scalar predicted_clearance = std::numeric_limits<Scalar>::infinity();
   planning::EscapeStatus escape_status = planning::EscapeStatus::invalid_input;
+  /// An escape's limits over the filming ones (EscapeOutput::limit_scale; > 1: faster than
+  /// filming, EscapeParams::limit_scale or the emergency stage); 1 otherwise.
+  Scalar escape_limit_scale = 1;
   Scalar gimbal_pitch = 0;                  ///< rad, up positive, to hold until the next frame
   /// rad, ENU: the pan (world yaw of the optical axis) that centres the predicted subject, for
   /// a 3-axis gimbal (the paper's Zenmuse X3 pans); a pitch-only gimbal ignores it and films

@@ -31,7 +31,7 @@ void validate_loop_params(Scalar camera_rate_hz, Scalar max_subject_speed, Scala
 }
 
 /// `Output` has status, segment, target, retries, guard, predicted_clearance, escape_status,
-/// gimbal_pitch, gimbal_yaw and has_segment(); `escape` is the loop's own escape status.
+/// escape_limit_scale, gimbal_pitch, gimbal_yaw and has_segment(); `escape` is the loop's own escape status.
 template <typename Scalar, typename Output, typename Status>
 void look_ahead(bool enabled, planning::SafetyGuard<Scalar>& guard, planning::GuardResult<Scalar>& result, Scalar t,
                 Scalar frame_dt, const planning::DroneState<Scalar>& drone, Status escape, Scalar min_pitch,
@@ -46,6 +46,7 @@ void look_ahead(bool enabled, planning::SafetyGuard<Scalar>& guard, planning::Gu
       out.segment = result.escape.segment;
       out.target = result.escape.target;
       out.retries = 0;
+      out.escape_limit_scale = result.escape.limit_scale;
       planning::SubjectPrediction<Scalar> next;
       if (guard.predict(t + frame_dt, next))
         aim_gimbal<Scalar>(out.segment.position(frame_dt), next.position, min_pitch, max_pitch, gimbal, pan);

@@ -63,6 +63,7 @@ bool begin_frame(Scalar t_capture, Scalar now, Scalar last_now, const planning::
   out.guard = planning::GuardVerdict::no_subject;
   out.predicted_clearance = std::numeric_limits<Scalar>::infinity();
   out.escape_status = planning::EscapeStatus::invalid_input;
+  out.escape_limit_scale = 1;
   out.gimbal_pitch = gimbal;
   out.gimbal_yaw = std::isfinite(pan) ? pan : drone.yaw;
   out.refined_joints = 0;

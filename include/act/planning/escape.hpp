@@ -107,6 +107,16 @@ struct EscapeParams {
   /// escape has brought the drone to rest. 1: the filming limits (the default: act_sim's
   /// figures, act_onboard unless --escape-limit-scale; docs/onboard.md says what 1.5 did).
   S limit_scale = S(1);
+  /// (>= limit_scale) The last stage of the search: when the escape within limit_scale leaves
+  /// the forecast inside the sphere itself (its minimum < wanted - margin, r_s for the guard)
+  /// or none passes, the search runs once more with the limits times this, and that answer is
+  /// taken when it is better (ClearanceForecast::better_than). The vehicle's limits are higher
+  /// than the filming ones; a subject about to break the sphere is the one case where using
+  /// them beats keeping the camera smooth, and only then: scaling every escape (limit_scale)
+  /// lost the subject from body-fixed cameras (docs/onboard.md). EscapeOutput::limit_scale
+  /// says which limits the answer kept. 1 (the default): no such stage (act_sim's figures);
+  /// act_onboard --escape-emergency-scale.
+  S emergency_limit_scale = S(1);
   EscapeSearch search = EscapeSearch::deferred;
 
   void validate() const {
@@ -125,6 +135,8 @@ struct EscapeParams {
       throw InvalidParameter("escape.floor_slack", "must be finite and >= 0");
     if (!(limit_scale >= S(1)) || !std::isfinite(limit_scale))
       throw InvalidParameter("escape.limit_scale", "must be finite and >= 1");
+    if (!(emergency_limit_scale >= S(1)) || !std::isfinite(emergency_limit_scale))
+      throw InvalidParameter("escape.emergency_limit_scale", "must be finite and >= 1");
   }
 };
 
@@ -158,6 +170,9 @@ struct EscapeOutput {
   /// m, W: the floor the candidates were held to: min_z, or min_z - floor_slack when none
   /// passed above min_z (EscapeParams::floor_slack).
   S floor = S(0);
+  /// The answer's limits over the planner's DynamicLimits: EscapeParams::limit_scale, or
+  /// emergency_limit_scale when the emergency stage gave it.
+  S limit_scale = S(1);
 };
 
 namespace detail {
@@ -170,6 +185,7 @@ struct EscapeWorkspace {
   std::array<S, K> own_tau, own_d2, verify_d2;
   std::array<std::array<S, K>, kEscapeDurations> tau_of;  ///< normalised sample times per duration
   std::array<EscapeCandidate<S>, 3> candidate;              ///< c0, c1 of the sequential search; verify()'s
+  EscapeOutput<S> emergency;                                ///< the emergency stage's answer (EscapeParams)
   EscapeTables<S> tables;                                   ///< the deferred search's (escape_search.hpp)
 };
 
@@ -211,8 +227,11 @@ class EscapePlanner {
                          int certify_depth = 20)
       : p_(p), lim_(limits), min_z_(min_z), depth_(certify_depth) {
     p_.validate();
+    emergency_lim_ = lim_;
     lim_.max_speed *= p_.limit_scale;  // the escape's own limits (EscapeParams::limit_scale)
     lim_.max_acceleration *= p_.limit_scale;
+    emergency_lim_.max_speed *= std::max(p_.limit_scale, p_.emergency_limit_scale);
+    emergency_lim_.max_acceleration *= std::max(p_.limit_scale, p_.emergency_limit_scale);
     if (!(limits.max_speed > S(0)) || !(limits.max_acceleration > S(0)))
       throw InvalidParameter("limits", "max_speed and max_acceleration must be > 0");
     if (!std::isfinite(min_z)) throw InvalidParameter("min_z", "must be finite");
@@ -244,25 +263,50 @@ class EscapePlanner {
   /// candidate is its distance to the nearest subject; element 0 is the one it keeps facing.
   /// An empty set: invalid_input.
   /// The floor: min_z first. When no candidate passes there (none_feasible) the search runs
-  /// once more with the floor min_z - floor_slack (EscapeParams says why);
-  /// out.floor is the floor of the answer, out.candidates counts both searches.
+  /// once more with the floor min_z - floor_slack (EscapeParams says why); out.floor is the
+  /// floor of the answer. Then, when emergency_limit_scale > limit_scale and the answer leaves
+  /// the forecast under wanted - margin (or there is none), the same two floors at the
+  /// emergency limits; out.limit_scale says which limits the answer kept, out.candidates
+  /// counts every search.
   template <int N>
   EscapeStatus plan(const DroneState<S>& start, const SubjectSet<S, N>& subjects, S wanted,
                     EscapeOutput<S>& out) const noexcept {
     static_assert(N <= kMaxSubjects, "at most kMaxSubjects subjects");
-    const EscapeStatus st = search(start, subjects, wanted, min_z_, out);
-    if (st != EscapeStatus::none_feasible || !(p_.floor_slack > S(0))) return st;
-    const int first = out.candidates;
-    search(start, subjects, wanted, min_z_ - p_.floor_slack, out);
-    out.candidates += first;
+    const EscapeStatus st = floors(start, subjects, wanted, lim_, p_.limit_scale, out);
+    if (!(p_.emergency_limit_scale > p_.limit_scale) || st == EscapeStatus::invalid_input) return st;
+    if (st != EscapeStatus::none_feasible && out.clearance.minimum >= wanted - p_.margin) return st;
+    EscapeOutput<S>& e = (*ws_).emergency;
+    floors(start, subjects, wanted, emergency_lim_, p_.emergency_limit_scale, e);
+    e.candidates += out.candidates;
+    const bool usable = e.status == EscapeStatus::found || e.status == EscapeStatus::best_effort;
+    if (usable && (st == EscapeStatus::none_feasible || e.clearance.better_than(out.clearance))) {
+      out = e;
+    } else {
+      out.candidates = e.candidates;
+    }
     return out.status;
   }
 
  private:
-  /// One search with the floor `floor` (m, W): every candidate returned stays above it.
+  /// The search at the limits `lim` (`scale` times the planner's): min_z, then min_z - floor_slack.
+  template <int N>
+  EscapeStatus floors(const DroneState<S>& start, const SubjectSet<S, N>& subjects, S wanted,
+                      const DynamicLimits<S>& lim, S scale, EscapeOutput<S>& out) const noexcept {
+    const EscapeStatus st = search(start, subjects, wanted, min_z_, lim, out);
+    out.limit_scale = scale;
+    if (st != EscapeStatus::none_feasible || !(p_.floor_slack > S(0))) return st;
+    const int first = out.candidates;
+    search(start, subjects, wanted, min_z_ - p_.floor_slack, lim, out);
+    out.limit_scale = scale;
+    out.candidates += first;
+    return out.status;
+  }
+
+  /// One search with the floor `floor` (m, W) at the limits `lim`: every candidate returned
+  /// stays above the floor and within the limits.
   template <int N>
   EscapeStatus search(const DroneState<S>& start, const SubjectSet<S, N>& subjects, S wanted, S floor,
-                      EscapeOutput<S>& out) const noexcept {
+                      const DynamicLimits<S>& lim, EscapeOutput<S>& out) const noexcept {
     out = EscapeOutput<S>{};
     out.floor = floor;
     if (!start.all_finite() || subjects.empty() || !subjects.all_finite() || !std::isfinite(wanted))
@@ -304,7 +348,7 @@ class EscapePlanner {
     // certified in the workspace; it also certifies the deferred search's last winner (verify).
     detail::SequentialEscapeSearch<S, N> seq{start,        subjects,    filmed,        wanted,
                                              p_.horizon,   floor,       p_.samples,    depth_,
-                                             lim_,         gridded,     grid,          fam,
+                                             lim,         gridded,     grid,          fam,
                                              tau_of,       ws.own,      ws.own_tau,    ws.own_d2,
                                              ws.candidate, best,        any,           out.candidates,
                                              out.segment,  out.clearance, out.certified_clearance,
@@ -335,7 +379,7 @@ class EscapePlanner {
     };
     // Rest-to-rest length at the limits, plus what the current velocity along u carries.
     auto length = [&](const Vec3<S>& u, S T) {
-      S L = p_.length_fraction * std::min(lim_.max_acceleration * T * T / S(7.513), lim_.max_speed * T / S(2.1875)) +
+      S L = p_.length_fraction * std::min(lim.max_acceleration * T * T / S(7.513), lim.max_speed * T / S(2.1875)) +
             std::max(S(0), start.velocity.dot(u)) * T * S(0.5);
       if (u.z() > S(0)) L = std::min(L, p_.max_climb / u.z());
       if (u.z() < S(0)) L = std::min(L, std::max(S(0), (start.position.z() - floor) / -u.z()));
@@ -344,10 +388,10 @@ class EscapePlanner {
     // EscapeSearch::deferred (escape_search.hpp): the same candidates in the same order and the
     // same decisions, computed on the tables of detail::RestStart, with the certificates deferred
     // to the last winner (certified here, verify()).
-    const bool limited = std::isfinite(lim_.max_speed) && std::isfinite(lim_.max_acceleration);
+    const bool limited = std::isfinite(lim.max_speed) && std::isfinite(lim.max_acceleration);
     using Lin = detail::TabulatedCandidate<S>;
     detail::DeferredEscapeSearch<S, N> deferred{start,     subjects, wanted, p_.horizon, floor,  p_.samples,
-                                                depth_,    lim_,     resp_,  grid,       fam,    ws.tables,
+                                                depth_,    lim,     resp_,  grid,       fam,    ws.tables,
                                                 tau_of,    best,     out.candidates};
     detail::EscapeRetries retries;
     // The last winner, certified on its exact segment (then it is the answer): 1; 0 its
@@ -399,7 +443,8 @@ class EscapePlanner {
   }
 
   EscapeParams<S> p_;
-  DynamicLimits<S> lim_;
+  DynamicLimits<S> lim_;            ///< the escape's: the planner's times limit_scale
+  DynamicLimits<S> emergency_lim_;  ///< the emergency stage's: times emergency_limit_scale
   S min_z_ = S(0.3);
   int depth_ = 20;
   bool tables_ = false;  ///< resp_ is set (samples <= ForecastGrid::kMaxSamples)
