@@ -107,6 +107,13 @@ struct ViewCeilingResult {
 
 namespace detail {
 
+/// rad: the estimate's lowest elevation at horizontal distance dh (m) from the centre: the pitch
+/// interval's, raised inside the sphere to acos(dh / r_s) (the header comment's model).
+inline double estimate_min_elevation(double dh, const ViewCeilingParams& p) noexcept {
+  return dh < p.safety_radius ? std::max(p.min_elevation, std::acos(std::min(1.0, dh / p.safety_radius)))
+                              : p.min_elevation;
+}
+
 /// Smallest angle (rad) between the line along `axis` and a direction at azimuth `az` with
 /// any elevation in [el_lo, el_hi]: in the vertical half-plane of az the nearest direction to
 /// the signed axis is at its own elevation there, clamped to the interval (the angle is
@@ -177,8 +184,8 @@ inline ViewCeilingResult view_ceiling(const std::vector<ViewCeilingFrame>& clip,
     if (s == layers - 1) b = K;
   };
   // The models (header comment): the bound's elevation is free and nothing keeps it off the
-  // centre; the estimate keeps the pitch interval and the sphere.
-  const double el_min = bound ? -pi / 2 : p.min_elevation, el_max = bound ? pi / 2 : p.max_elevation;
+  // centre (its own branch below); the estimate keeps the pitch interval and the sphere
+  // (detail::estimate_min_elevation .. max_elevation).
   const double min_dh = bound ? 0.0 : p.safety_radius * std::cos(p.max_elevation);
 
   // Moves between layers: offsets within vmax Delta (+ 2h for the bound).
@@ -248,10 +255,10 @@ inline ViewCeilingResult view_ceiling(const std::vector<ViewCeilingFrame>& clip,
             if (ang < thr + tol) ++sc;
             continue;
           }
-          double el_lo = el_min;
-          if (!bound && dh < p.safety_radius) el_lo = std::max(el_lo, std::acos(dh / p.safety_radius));
-          if (el_lo > el_max) continue;  // the estimate's sphere: no elevation is allowed there
-          const double ang = dh > 0 ? detail::best_line_angle(std::atan2(d.y(), d.x()), el_lo, el_max, f.axis) : 0.0;
+          const double el_lo = detail::estimate_min_elevation(dh, p);
+          if (el_lo > p.max_elevation) continue;  // the estimate's sphere: no elevation is allowed there
+          const double ang =
+              dh > 0 ? detail::best_line_angle(std::atan2(d.y(), d.x()), el_lo, p.max_elevation, f.axis) : 0.0;
           if (ang < thr + tol) ++sc;
         }
       score[std::size_t(i)] = sc;
@@ -321,8 +328,7 @@ inline ViewCeilingResult view_ceiling(const std::vector<ViewCeilingFrame>& clip,
     const Eigen::Vector2d d = q - f.centre.head<2>();
     const double dh = d.norm();
     if (!(dh > 0) || dh > p.max_distance) continue;  // outside the model: not counted
-    double el_lo = p.min_elevation;
-    if (dh < p.safety_radius) el_lo = std::max(el_lo, std::acos(std::min(1.0, dh / p.safety_radius)));
+    const double el_lo = detail::estimate_min_elevation(dh, p);
     if (el_lo > p.max_elevation) continue;  // inside the sphere even at the top elevation
     if (detail::best_line_angle(std::atan2(d.y(), d.x()), el_lo, p.max_elevation, f.axis) < thr) ++within;
   }
