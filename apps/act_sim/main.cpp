@@ -473,6 +473,42 @@ void run_gnuplot(const fs::path& dir, const std::string& script_name, const char
   if (std::system(cmd.c_str()) != 0) std::cerr << "act_sim: gnuplot failed on " << (dir / script_name) << "\n";
 }
 
+// --ceiling, one clip (issue 15; act/sim/view_ceiling.hpp, view_pursuit.hpp): the bound and the
+// estimate of what any camera at --vmax could film from `start`, and the ideal follower of the
+// current view with and without --amax.
+struct ClipCeiling {
+  act::sim::ViewCeilingResult bound, estimate;
+  act::sim::ViewCeilingResult follower, follower_unlimited;  // view_pursuit's result type
+};
+ClipCeiling clip_ceiling(const act::sim::ClipReplay& clip, const Eigen::Vector3d& start, const Options& o) {
+  std::vector<act::sim::ViewCeilingFrame> cf(clip.size());
+  for (std::size_t k = 0; k < clip.size(); ++k) {
+    cf[k].t = clip.time(k);
+    cf[k].valid = act::centroid(clip.frame(k), cf[k].centre) && best_view_axis(clip.frame(k), cf[k].axis);
+  }
+  ClipCeiling c;
+  act::sim::ViewCeilingParams cp;
+  cp.max_speed = o.vmax;
+  cp.safety_radius = o.safety_radius;
+  cp.min_elevation = -o.pitch_max_deg * kDeg;
+  cp.max_elevation = -o.pitch_min_deg * kDeg;
+  cp.mode = act::sim::ViewCeilingMode::bound;
+  c.bound = act::sim::view_ceiling(cf, start, cp);
+  cp.mode = act::sim::ViewCeilingMode::estimate;
+  c.estimate = act::sim::view_ceiling(cf, start, cp);
+  act::sim::ViewPursuitParams fp;
+  fp.max_speed = o.vmax;
+  fp.max_acceleration = o.amax;
+  fp.radius = o.r0;
+  fp.safety_radius = o.safety_radius;
+  fp.min_elevation = cp.min_elevation;
+  fp.max_elevation = cp.max_elevation;
+  c.follower = act::sim::view_pursuit(cf, start, fp);
+  fp.max_acceleration = std::numeric_limits<double>::infinity();
+  c.follower_unlimited = act::sim::view_pursuit(cf, start, fp);
+  return c;
+}
+
 std::string pct(double f) {
   if (!std::isfinite(f)) return "  n/a";
   char b[16];
@@ -948,33 +984,11 @@ int main(int argc, char** argv) {
         cs << "set,clip,frames,bound_within,estimate_within,follower_within,follower_unlimited_within,bound_fraction,estimate_fraction,"
               "follower_fraction,follower_unlimited_fraction\n";
         for (std::size_t i = 0; i < sources.size(); ++i) {
-          const act::sim::ClipReplay& clip = replays[i];
-          std::vector<act::sim::ViewCeilingFrame> cf(clip.size());
-          for (std::size_t k = 0; k < clip.size(); ++k) {
-            cf[k].t = clip.time(k);
-            cf[k].valid = act::centroid(clip.frame(k), cf[k].centre) && best_view_axis(clip.frame(k), cf[k].axis);
-          }
           double pitch = 0;
-          const Eigen::Vector3d start = act::sim::initial_state(clip.frame(0), sp.initial, pitch).position;
-          act::sim::ViewCeilingParams cp;
-          cp.max_speed = o.vmax;
-          cp.safety_radius = o.safety_radius;
-          cp.min_elevation = -o.pitch_max_deg * kDeg;
-          cp.max_elevation = -o.pitch_min_deg * kDeg;
-          cp.mode = act::sim::ViewCeilingMode::bound;
-          const auto B = act::sim::view_ceiling(cf, start, cp);
-          cp.mode = act::sim::ViewCeilingMode::estimate;
-          const auto E = act::sim::view_ceiling(cf, start, cp);
-          act::sim::ViewPursuitParams fp;
-          fp.max_speed = o.vmax;
-          fp.max_acceleration = o.amax;
-          fp.radius = o.r0;
-          fp.safety_radius = o.safety_radius;
-          fp.min_elevation = cp.min_elevation;
-          fp.max_elevation = cp.max_elevation;
-          const auto P = act::sim::view_pursuit(cf, start, fp);
-          fp.max_acceleration = std::numeric_limits<double>::infinity();
-          const auto U = act::sim::view_pursuit(cf, start, fp);
+          const Eigen::Vector3d start = act::sim::initial_state(replays[i].frame(0), sp.initial, pitch).position;
+          const ClipCeiling c = clip_ceiling(replays[i], start, o);
+          const auto &B = c.bound, &E = c.estimate;
+          const auto &P = c.follower, &U = c.follower_unlimited;
           auto& acc = ceiling[sources[i].first];
           acc[0] += B.frames;
           acc[1] += B.within;
