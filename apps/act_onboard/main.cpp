@@ -207,6 +207,10 @@ class CameraLoop {
     // one at these (the vehicle's limits are higher than the filming ones; the subject may leave
     // the body-fixed cameras' view for a moment, which beats being hit).
     p.escape.emergency_limit_scale = std::max(o.escape_limit_scale, o.escape_emergency_scale);
+    // Only when even the reference would break the sphere itself (r_s, not r_s + allowance): in
+    // the allowance the faster escapes cost the truth flight 135_06 ~4 points of within-30
+    // (9 runs against 5) and kept no more distance.
+    p.escape.emergency_radius = cin::CinematographerParams<double>{}.planning.safety_radius;
     // The stereo rig that perceives the subject is fixed to the body: with the paper's heading
     // (the viewpoint's yaw over the segment's time) a walker crossing the view left the rig's
     // field (yaw 38 deg off the subject's bearing, subject lost at 10-14 s in several

@@ -226,6 +226,18 @@ int main() {
       }
       ACT_CHECK(speed < 4 ? e1.clearance.minimum >= rs : e1.clearance.minimum < rs);  // both branches ran
     }
+    // emergency_radius: the stage's own threshold (act_onboard: r_s without its tracking
+    // allowance). The 4.5 m/s runner's x1 answer (1.81 m) is above 1.5 m: no stage; under 1.9 m: the stage.
+    for (const double radius : {1.5, 1.9}) {
+      pl::EscapeParams<double> er = em;
+      er.emergency_radius = radius;
+      pl::EscapeOutput<double> e1, ee;
+      planner.plan(d, runner(4.5), wanted, e1);
+      pl::EscapePlanner<double>(er, lim, kFloor).plan(d, runner(4.5), wanted, ee);
+      std::printf("runner 4.5 m/s, emergency_radius %.1f m: x%.1f, %.3f m\n", radius, ee.limit_scale, ee.clearance.minimum);
+      ACT_CHECK(ee.limit_scale == (e1.clearance.minimum < radius ? 1.5 : 1.0));
+      ACT_CHECK(radius < 1.8 ? ee.limit_scale == 1.0 : ee.limit_scale == 1.5);  // both branches ran
+    }
     // A start the filming limits cannot certify anything from (faster than them): the stage
     // finds an escape within its own.
     pl::DroneState<double> quick = d;
@@ -242,6 +254,8 @@ int main() {
     ACT_CHECK_THROWS(
         pl::EscapePlanner<double>([] { pl::EscapeParams<double> q; q.emergency_limit_scale = std::nan(""); return q; }(), lim),
         act::InvalidParameter, "escape.emergency_limit_scale");
+    ACT_CHECK_THROWS(pl::EscapePlanner<double>([] { pl::EscapeParams<double> q; q.emergency_radius = -1; return q; }(), lim),
+                     act::InvalidParameter, "escape.emergency_radius");
   }
 
   // 1b. A call's stack: the per-call scratch (forecast grids, the deferred search's tables,

@@ -108,7 +108,8 @@ struct EscapeParams {
   /// figures, act_onboard unless --escape-limit-scale; docs/onboard.md says what 1.5 did).
   S limit_scale = S(1);
   /// (>= limit_scale) The last stage of the search: when the escape within limit_scale leaves
-  /// the forecast inside the sphere itself (its minimum < wanted - margin, r_s for the guard)
+  /// the forecast inside the sphere itself (its minimum < emergency_radius, by default wanted -
+  /// margin: r_s for the guard)
   /// or none passes, the search runs once more with the limits times this, and that answer is
   /// taken when it is better (ClearanceForecast::better_than). The vehicle's limits are higher
   /// than the filming ones; a subject about to break the sphere is the one case where using
@@ -117,6 +118,11 @@ struct EscapeParams {
   /// says which limits the answer kept. 1 (the default): no such stage (act_sim's figures);
   /// act_onboard --escape-emergency-scale.
   S emergency_limit_scale = S(1);
+  /// m: the emergency stage runs when the answer's forecast comes closer than this; 0 (the
+  /// default): wanted - margin (the guard's r_s). A planner whose r_s carries an allowance for
+  /// the vehicle's tracking error (act_onboard: 2 m + 0.3 m) sets the sphere itself here (2 m):
+  /// the faster limits only when even the reference would break it.
+  S emergency_radius = S(0);
   EscapeSearch search = EscapeSearch::deferred;
 
   void validate() const {
@@ -137,6 +143,8 @@ struct EscapeParams {
       throw InvalidParameter("escape.limit_scale", "must be finite and >= 1");
     if (!(emergency_limit_scale >= S(1)) || !std::isfinite(emergency_limit_scale))
       throw InvalidParameter("escape.emergency_limit_scale", "must be finite and >= 1");
+    if (!(emergency_radius >= S(0)) || !std::isfinite(emergency_radius))
+      throw InvalidParameter("escape.emergency_radius", "must be finite and >= 0");
   }
 };
 
@@ -265,7 +273,7 @@ class EscapePlanner {
   /// The floor: min_z first. When no candidate passes there (none_feasible) the search runs
   /// once more with the floor min_z - floor_slack (EscapeParams says why); out.floor is the
   /// floor of the answer. Then, when emergency_limit_scale > limit_scale and the answer leaves
-  /// the forecast under wanted - margin (or there is none), the same two floors at the
+  /// the forecast under emergency_radius (0: wanted - margin), or there is none, the same two floors at the
   /// emergency limits; out.limit_scale says which limits the answer kept, out.candidates
   /// counts every search.
   template <int N>
@@ -274,7 +282,8 @@ class EscapePlanner {
     static_assert(N <= kMaxSubjects, "at most kMaxSubjects subjects");
     const EscapeStatus st = floors(start, subjects, wanted, lim_, p_.limit_scale, out);
     if (!(p_.emergency_limit_scale > p_.limit_scale) || st == EscapeStatus::invalid_input) return st;
-    if (st != EscapeStatus::none_feasible && out.clearance.minimum >= wanted - p_.margin) return st;
+    const S emergency = p_.emergency_radius > S(0) ? p_.emergency_radius : wanted - p_.margin;
+    if (st != EscapeStatus::none_feasible && out.clearance.minimum >= emergency) return st;
     EscapeOutput<S>& e = (*ws_).emergency;
     floors(start, subjects, wanted, emergency_lim_, p_.emergency_limit_scale, e);
     e.candidates += out.candidates;
