@@ -206,7 +206,7 @@ class CameraLoop {
     // ... and when an escape within those limits would still let the subject inside the sphere,
     // one at these (the vehicle's limits are higher than the filming ones; the subject may leave
     // the body-fixed cameras' view for a moment, which beats being hit).
-    p.escape.emergency_limit_scale = std::max(o.escape_limit_scale, o.escape_emergency_scale);
+    p.escape.emergency_limit_scale = o.escape_emergency_scale;  // no stage when <= --escape-limit-scale
     // Only when even the reference would break the sphere itself (r_s, not r_s + allowance): in
     // the allowance the faster escapes cost the truth flight 135_06 ~4 points of within-30
     // (9 runs against 5) and kept no more distance.

@@ -107,11 +107,11 @@ struct EscapeParams {
   /// escape has brought the drone to rest. 1: the filming limits (the default: act_sim's
   /// figures, act_onboard unless --escape-limit-scale; docs/onboard.md says what 1.5 did).
   S limit_scale = S(1);
-  /// (>= limit_scale) The last stage of the search: when the escape within limit_scale leaves
-  /// the forecast inside the sphere itself (its minimum < emergency_radius, by default wanted -
-  /// margin: r_s for the guard)
-  /// or none passes, the search runs once more with the limits times this, and that answer is
-  /// taken when it is better (ClearanceForecast::better_than). The vehicle's limits are higher
+  /// The last stage of the search, when this is > limit_scale: if the escape within
+  /// limit_scale leaves the forecast inside the sphere itself (its minimum < emergency_radius,
+  /// by default wanted - margin: r_s for the guard) or none passes, the search runs once more
+  /// with the limits times this, and that answer is taken when it is better
+  /// (ClearanceForecast::better_than). The vehicle's limits are higher
   /// than the filming ones; a subject about to break the sphere is the one case where using
   /// them beats keeping the camera smooth, and only then: scaling every escape (limit_scale)
   /// lost the subject from body-fixed cameras (docs/onboard.md). EscapeOutput::limit_scale
@@ -238,8 +238,8 @@ class EscapePlanner {
     emergency_lim_ = lim_;
     lim_.max_speed *= p_.limit_scale;  // the escape's own limits (EscapeParams::limit_scale)
     lim_.max_acceleration *= p_.limit_scale;
-    emergency_lim_.max_speed *= std::max(p_.limit_scale, p_.emergency_limit_scale);
-    emergency_lim_.max_acceleration *= std::max(p_.limit_scale, p_.emergency_limit_scale);
+    emergency_lim_.max_speed *= p_.emergency_limit_scale;  // used only when > limit_scale (plan)
+    emergency_lim_.max_acceleration *= p_.emergency_limit_scale;
     if (!(limits.max_speed > S(0)) || !(limits.max_acceleration > S(0)))
       throw InvalidParameter("limits", "max_speed and max_acceleration must be > 0");
     if (!std::isfinite(min_z)) throw InvalidParameter("min_z", "must be finite");
@@ -273,9 +273,9 @@ class EscapePlanner {
   /// The floor: min_z first. When no candidate passes there (none_feasible) the search runs
   /// once more with the floor min_z - floor_slack (EscapeParams says why); out.floor is the
   /// floor of the answer. Then, when emergency_limit_scale > limit_scale and the answer leaves
-  /// the forecast under emergency_radius (0: wanted - margin), or there is none, the same two floors at the
-  /// emergency limits; out.limit_scale says which limits the answer kept, out.candidates
-  /// counts every search.
+  /// the forecast under emergency_radius (0: wanted - margin), or there is none, the same two
+  /// floors at the emergency limits; out.limit_scale says which limits the answer kept,
+  /// out.candidates counts every search.
   template <int N>
   EscapeStatus plan(const DroneState<S>& start, const SubjectSet<S, N>& subjects, S wanted,
                     EscapeOutput<S>& out) const noexcept {
@@ -357,7 +357,7 @@ class EscapePlanner {
     // certified in the workspace; it also certifies the deferred search's last winner (verify).
     detail::SequentialEscapeSearch<S, N> seq{start,        subjects,    filmed,        wanted,
                                              p_.horizon,   floor,       p_.samples,    depth_,
-                                             lim,         gridded,     grid,          fam,
+                                             lim,          gridded,     grid,          fam,
                                              tau_of,       ws.own,      ws.own_tau,    ws.own_d2,
                                              ws.candidate, best,        any,           out.candidates,
                                              out.segment,  out.clearance, out.certified_clearance,
@@ -400,7 +400,7 @@ class EscapePlanner {
     const bool limited = std::isfinite(lim.max_speed) && std::isfinite(lim.max_acceleration);
     using Lin = detail::TabulatedCandidate<S>;
     detail::DeferredEscapeSearch<S, N> deferred{start,     subjects, wanted, p_.horizon, floor,  p_.samples,
-                                                depth_,    lim,     resp_,  grid,       fam,    ws.tables,
+                                                depth_,    lim,      resp_,  grid,       fam,    ws.tables,
                                                 tau_of,    best,     out.candidates};
     detail::EscapeRetries retries;
     // The last winner, certified on its exact segment (then it is the answer): 1; 0 its
