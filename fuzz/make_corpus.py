@@ -5,7 +5,7 @@
 
 Each seed is a small excerpt, never a whole clip: an ASF without its documentation and
 limits, trimmed to a few bones or whole; the first two frames of an AMC; a BVH hierarchy
-with two frames. The calibration seeds are written here from the paper-like rig of
+with two frames; a C3D's header and parameters with two frames. The calibration seeds are written here from the paper-like rig of
 tests/perception (no data needed). Re-running overwrites the seeds with the same bytes.
 """
 import os
@@ -19,6 +19,39 @@ cmu = sys.argv[1] if len(sys.argv) > 1 else os.path.join(here, "..", "..", "shar
 def read(name):
     with open(os.path.join(cmu, name), "rb") as f:
         return f.read().decode("latin-1").replace("\r\n", "\n")
+
+
+def read_bytes(name):
+    with open(os.path.join(cmu, name), "rb") as f:
+        return f.read()
+
+
+def c3d_excerpt(b, frames=2):
+    """Header and parameter blocks of an Intel C3D and its first frames; the frame counts
+    (header, POINT:FRAMES, TRIAL:ACTUAL_END_FIELD) rewritten to say so."""
+    import struct
+    b = bytearray(b)
+    points, analog = struct.unpack_from("<HH", b, 2)
+    data_block = struct.unpack_from("<H", b, 16)[0]
+    struct.pack_into("<H", b, 8, frames)
+    for key in (b"ACTUAL_END_FIELD", b"FRAMES"):
+        at = b.find(key, 512)
+        if at >= 0:  # name, offset word, type, dims, data
+            p = at + len(key) + 2
+            nd = b[p + 1]
+            struct.pack_into("<H", b, p + 2 + nd, frames)
+    scale = struct.unpack_from("<f", b, 12)[0]
+    word = 4 if scale < 0 else 2
+    end = (data_block - 1) * 512 + frames * (4 * points + analog) * word
+    out = bytes(b[:end])
+    return out + b"\0" * (-len(out) % 512)
+
+
+def write_bytes(kind, name, data):
+    d = os.path.join(here, "corpus", kind)
+    os.makedirs(d, exist_ok=True)
+    with open(os.path.join(d, name), "wb") as f:
+        f.write(data)
 
 
 def write(kind, name, text):
@@ -100,6 +133,8 @@ for clip in ("02_01", "35_17", "60_01", "135_06", "131_04"):
     write("amc", clip + "_2frames.amc", amc_excerpt(read(clip + ".amc")))
 write("bvh", "131_01_2frames.bvh", bvh_excerpt(read("131_01.bvh")))
 write("bvh", "60_01_scaled_2frames.bvh", bvh_excerpt(read("60_01_scaled.bvh")))
+write_bytes("c3d", "85_02_2frames.c3d", c3d_excerpt(read_bytes("85_02.c3d")))
+write_bytes("c3d", "135_02_2frames.c3d", c3d_excerpt(read_bytes("135_02.c3d")))
 write("bvh", "constructed.bvh",
       "HIERARCHY\nROOT hip\n{\n  OFFSET 0 0 0\n  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
       "  JOINT a\n  {\n    OFFSET 0 1 0\n    CHANNELS 3 Zrotation Xrotation Yrotation\n    End Site\n    {\n"

@@ -80,7 +80,7 @@ int main(int argc, char** argv) {
   CLI::App app{"Summary and CSV export of a MoCap clip as act's 13-joint skeleton (W: ENU, z up, metres)"};
   std::string clip = "synthetic:walker", asf, csv, frame_data;
   double rate = 0, amc_rate = 120, at = 0;
-  app.add_option("clip,--clip", clip, ".amc (with its .asf) or .bvh; a bare name is also looked up in $ACT_MOCAP_DIR; "
+  app.add_option("clip,--clip", clip, ".amc (with its .asf), .bvh or .c3d (CMU marker set); a bare name is also looked up in $ACT_MOCAP_DIR; "
                                       "synthetic:walker (the default) or synthetic:dancer need no data")
       ->check(act::apps::clip_exists())->capture_default_str();
   app.add_option("--asf", asf, "skeleton for an .amc (default: NN_MM.amc -> NN.asf, nameK.amc -> name.asf)")->check(CLI::ExistingFile);
@@ -108,7 +108,7 @@ int main(int argc, char** argv) {
       where = clip;
     } else {
       const act::mocap::ClipFormat f = act::mocap::clip_format(src.file);
-      format = f == act::mocap::ClipFormat::amc ? "ASF/AMC" : "BVH";  // the report's wording (to_string: "amc")
+      format = f == act::mocap::ClipFormat::amc ? "ASF/AMC" : f == act::mocap::ClipFormat::bvh ? "BVH" : "C3D";  // the report's wording (to_string: "amc")
       if (f == act::mocap::ClipFormat::amc) skeleton = act::mocap::find_asf(src.file, opt).string();
       where = src.file.string();
     }

@@ -5,7 +5,7 @@
 //
 //   act_sim --out DIR                          no clip: the built-in synthetic walker and dancer
 //   act_sim --clip 02_01                       one clip (a file, or a name in $ACT_MOCAP_DIR)
-//   act_sim --clips DIR                        every .amc/.bvh in DIR
+//   act_sim --clips DIR                        every .amc/.bvh/.c3d in DIR
 //   act_sim --set slow --set fast              the paper's slow and fast sets (act::mocap)
 //   act_sim --help                             every option, with the paper's values and its bounds
 // Every option is checked before anything runs (act_apps/cli.hpp): a bad value exits 1
@@ -529,7 +529,7 @@ int main(int argc, char** argv) {
                "Without a clip it films the built-in synthetic walker and dancer (act/mocap/synthetic.hpp)."};
   app.get_formatter()->column_width(42);
   auto* g_in = "Input";
-  app.add_option("--clip", o.clip_args, "A clip file (.amc with its .asf beside it, or .bvh), a clip name looked up in "
+  app.add_option("--clip", o.clip_args, "A clip file (.amc with its .asf beside it, .bvh or .c3d), a clip name looked up in "
                                        "$ACT_MOCAP_DIR (e.g. 02_01), or synthetic:walker / synthetic:dancer. Repeatable.")
       ->check(act::apps::clip_exists())->group(g_in);
   app.add_option("--partner", o.partner_arg, "The partner's clip, recorded in the same take and capture frame as the one "
@@ -556,7 +556,7 @@ int main(int argc, char** argv) {
       ->check(finite_range(0.01, 3.14159))->capture_default_str()->group(g_in);
   app.add_option("--group-margin", o.group.frame_margin, "With --partner: fraction of the half-width kept free around the group when sizing the radius.")
       ->check(finite_range(0, 0.9))->capture_default_str()->group(g_in);
-  app.add_option("--clips", o.clips_dir, "Every .amc and .bvh file in this directory (batch).")->check(CLI::ExistingDirectory)->group(g_in);
+  app.add_option("--clips", o.clips_dir, "Every .amc, .bvh and .c3d file in this directory (batch).")->check(CLI::ExistingDirectory)->group(g_in);
   app.add_option("--set", o.sets, "A named clip set: 'slow' (walks, 135_06, 120_09/11, zombie) or 'fast' (dances, runs) from "
                                   "$ACT_MOCAP_DIR, or 'synthetic' (the built-in walker and dancer, the default without a clip). "
                                   "Repeatable; Fig. 11 gets one panel per set.")
@@ -800,7 +800,7 @@ int main(int argc, char** argv) {
     for (const auto& a : o.clip_args) sources.emplace_back("clip", act::apps::find_clip(a));
     if (!o.clips_dir.empty()) {
       const auto in_dir = act::apps::clips_in(o.clips_dir);
-      if (in_dir.empty()) throw UsageError("--clips: no .amc or .bvh file in " + o.clips_dir);
+      if (in_dir.empty()) throw UsageError("--clips: no .amc, .bvh or .c3d file in " + o.clips_dir);
       for (const auto& c : in_dir) sources.emplace_back(fs::path(o.clips_dir).filename().string(), c);
     }
     for (const auto& s : o.sets) {

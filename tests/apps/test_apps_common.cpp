@@ -89,6 +89,9 @@ int main() {
     ACT_CHECK(apps::clip_set("synthetic", {}).size() == 2);
     ACT_CHECK_THROWS(apps::clip_set("slow", {}), std::runtime_error, "set ACT_MOCAP_DIR");
     ACT_CHECK(apps::clips_in(dir).size() == 1);
+    std::ofstream(dir / "y_02.c3d") << "not read here";
+    ACT_CHECK(apps::find_clip("y_02", dir).file == dir / "y_02.c3d");
+    ACT_CHECK(apps::clips_in(dir).size() == 2);
   }
   // ---- output paths and the files written ----
   {

@@ -7,6 +7,8 @@
 //         captures at 120 Hz (mocap.cs.cmu.edu/info.php), the default amc_rate_hz.
 //   .bvh  Biovision hierarchy; rate = 1 / Frame Time; skeleton family from the joint
 //         names (act/mocap/bvh.hpp).
+//   .c3d  raw marker trajectories (act/mocap/c3d.hpp) with CMU's plug-in-gait marker set,
+//         mapped to the joints by act/mocap/c3d_markers.hpp; rate = POINT:RATE.
 // Throws ParseError (file, line, what was expected) for anything it cannot read.
 #pragma once
 
@@ -15,6 +17,8 @@
 #include <act/mocap/amc.hpp>
 #include <act/mocap/asf.hpp>
 #include <act/mocap/bvh.hpp>
+#include <act/mocap/c3d.hpp>
+#include <act/mocap/c3d_markers.hpp>
 #include <act/mocap/joint_mapping.hpp>
 #include <act/mocap/limits.hpp>
 
@@ -34,6 +38,7 @@ struct LoadParams {
   double bvh_metres_per_unit = 0;  ///< BVH length unit; <= 0 = the skeleton family's (bvh.hpp)
   NoseModel nose{};             ///< nose offset from the head end (ASF/AMC, cgspeed BVH; the template uses its eyes)
   MocapLimits limits{};         ///< file size, joints, frames and physical bounds (act/mocap/limits.hpp)
+  C3dMarkerParams c3d{};        ///< where the joints lie relative to a C3D file's markers
 
   void validate() const {
     if (!(amc_rate_hz >= kMinClipRateHz && amc_rate_hz <= kMaxClipRateHz))
@@ -41,12 +46,15 @@ struct LoadParams {
     if (!std::isfinite(bvh_metres_per_unit) || bvh_metres_per_unit > 1e3)
       throw InvalidParameter("LoadParams::bvh_metres_per_unit", "must be finite and <= 1000 (<= 0: the family's unit)");
     limits.validate();
+    c3d.validate();
   }
 };
 
-enum class ClipFormat { amc, bvh };
+enum class ClipFormat { amc, bvh, c3d };
 
-constexpr std::string_view to_string(ClipFormat f) noexcept { return f == ClipFormat::amc ? "amc" : "bvh"; }
+constexpr std::string_view to_string(ClipFormat f) noexcept {
+  return f == ClipFormat::amc ? "amc" : f == ClipFormat::bvh ? "bvh" : "c3d";
+}
 
 namespace detail {
 inline std::string lower_extension(const std::filesystem::path& p) {
@@ -61,7 +69,8 @@ inline ClipFormat clip_format(const std::filesystem::path& file) {
   const std::string e = detail::lower_extension(file);
   if (e == ".amc") return ClipFormat::amc;
   if (e == ".bvh") return ClipFormat::bvh;
-  throw ParseError(file.string(), 0, "unknown clip format '" + e + "': expected .amc (with its .asf) or .bvh");
+  if (e == ".c3d") return ClipFormat::c3d;
+  throw ParseError(file.string(), 0, "unknown clip format '" + e + "': expected .amc (with its .asf), .bvh or .c3d");
 }
 
 /// The ASF candidates for an AMC by the CMU naming rule, most specific first:
@@ -104,6 +113,7 @@ inline SkeletonSequence<double> load_clip(const std::filesystem::path& file, con
     const AmcMotion motion = load_amc(file, skel, opt.limits);
     return amc_to_sequence(skel, motion, opt.amc_rate_hz, opt.nose);
   }
+  if (fmt == ClipFormat::c3d) return c3d_to_sequence(load_c3d(file, opt.limits), file.string(), opt.nose, opt.c3d);
   const BvhFile bvh = load_bvh(file, opt.limits);
   return bvh_to_sequence(bvh, opt.bvh_metres_per_unit, opt.nose);
 }

@@ -1,6 +1,6 @@
 // act_apps/clips.hpp: the one clip lookup of the apps (issue 13, four copies before).
 //
-//   find_clip("02_01")              a file as given, else $ACT_MOCAP_DIR/02_01{,.amc,.bvh}
+//   find_clip("02_01")              a file as given, else $ACT_MOCAP_DIR/02_01{,.amc,.bvh,.c3d}
 //   find_clip("synthetic:walker")   the built-in subject (act/mocap/synthetic.hpp): no data needed
 //   clip_set("slow") / ("fast")     the paper's sets (act/mocap/clip_sets.hpp) in $ACT_MOCAP_DIR
 //   clip_set("synthetic")           the walker and the dancer
@@ -58,12 +58,12 @@ inline ClipSource find_clip(const std::string& arg, const std::filesystem::path&
   const fs::path p(arg);
   if (fs::is_regular_file(p, ec)) return {p.stem().string(), p, std::nullopt};
   if (!dir.empty()) {
-    for (const char* ext : {"", ".amc", ".bvh"}) {
+    for (const char* ext : {"", ".amc", ".bvh", ".c3d"}) {
       const fs::path q = dir / (arg + ext);
       if (fs::is_regular_file(q, ec)) return {q.stem().string(), q, std::nullopt};
     }
     throw std::runtime_error("clip '" + arg + "' is not a file, nor in ACT_MOCAP_DIR=" + dir.string() + " (as " + arg + ", " +
-                             arg + ".amc or " + arg + ".bvh)");
+                             arg + ".amc, " + arg + ".bvh or " + arg + ".c3d)");
   }
   throw std::runtime_error("clip '" + arg + "' is not a file, and ACT_MOCAP_DIR is not set to look it up by name "
                            "(synthetic:walker and synthetic:dancer need no data)");
@@ -105,14 +105,15 @@ inline std::vector<ClipSource> clip_set(const std::string& set, const std::files
   return out;
 }
 
-/// Every .amc and .bvh file of a directory, in name order.
+/// Every .amc, .bvh and .c3d file of a directory, in name order.
 inline std::vector<ClipSource> clips_in(const std::filesystem::path& dir) {
   namespace fs = std::filesystem;
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) throw std::runtime_error("'" + dir.string() + "' is not a directory");
   std::vector<fs::path> files;
   for (const auto& e : fs::directory_iterator(dir))
-    if (e.is_regular_file() && (e.path().extension() == ".amc" || e.path().extension() == ".bvh")) files.push_back(e.path());
+    if (e.is_regular_file() && (e.path().extension() == ".amc" || e.path().extension() == ".bvh" || e.path().extension() == ".c3d"))
+      files.push_back(e.path());
   std::sort(files.begin(), files.end());
   std::vector<ClipSource> out;
   for (const fs::path& f : files) out.push_back({f.stem().string(), f, std::nullopt});
