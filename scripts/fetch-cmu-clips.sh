@@ -45,6 +45,8 @@ urls() {
   echo "131_01.bvh $GH/yuki-koyama/bvh11/HEAD/resources/131_01.bvh"
   echo "60_01_scaled.bvh $GH/beemsoft/webxr-handtracking-playground/HEAD/public/shared/bvh/60/60_01_scaled.bvh"
   echo "61_01_scaled.bvh $GH/beemsoft/webxr-handtracking-playground/HEAD/public/shared/bvh/61/61_01_scaled.bvh"
+  # Raw markers (C3D): the held-out 135_02 and 85_02, as redistributed by numediart/MocapRecovery.
+  for f in 135_02.c3d 85_02.c3d; do echo "$f $GH/numediart/MocapRecovery/HEAD/data/$f"; done
 }
 
 if [[ "${1:-}" == "--list" ]]; then

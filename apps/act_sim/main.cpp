@@ -557,7 +557,8 @@ int main(int argc, char** argv) {
   app.add_option("--group-margin", o.group.frame_margin, "With --partner: fraction of the half-width kept free around the group when sizing the radius.")
       ->check(finite_range(0, 0.9))->capture_default_str()->group(g_in);
   app.add_option("--clips", o.clips_dir, "Every .amc, .bvh and .c3d file in this directory (batch).")->check(CLI::ExistingDirectory)->group(g_in);
-  app.add_option("--set", o.sets, "A named clip set: 'slow' (walks, 135_06, 120_09/11, zombie) or 'fast' (dances, runs) from "
+  app.add_option("--set", o.sets, "A named clip set: 'slow' (walks, 135_06, 120_09/11, zombie), 'fast' (dances, runs) or "
+                                  "'heldout' (131_01, backflip, 135_02, 85_02: in neither) from "
                                   "$ACT_MOCAP_DIR, or 'synthetic' (the built-in walker and dancer, the default without a clip). "
                                   "Repeatable; Fig. 11 gets one panel per set.")
       ->check(act::apps::one_of(act::apps::clip_set_names()))->group(g_in);

@@ -294,6 +294,27 @@ void BM_EscapeRunnerFrames(benchmark::State& state) {
   state.counters["frames"] = double(frames.size());
 }
 BENCHMARK(BM_EscapeRunnerFrames);
+// The same frames with the emergency stage act_onboard runs (--escape-emergency-scale 1.5): when
+// the escape within the filming limits leaves the forecast inside r_s, a second search at 1.5x.
+void BM_EscapeRunnerFramesEmergency(benchmark::State& state) {
+  const auto& frames = runner_frames();
+  if (frames.empty()) {
+    state.SkipWithError("no recorded runner frames (ACT_MOCAP_DIR)");
+    return;
+  }
+  EscapeParams<double> e = escape_parameters_of_the_loop();
+  e.emergency_limit_scale = 1.5;
+  const EscapePlanner<double> planner(e);
+  EscapeOutput<double> out;
+  long faster = 0, n = 0;
+  timed_over(state, "escape search + emergency stage x1.5 (recorded runner frames)", frames, [&](const EscapeCase& c) {
+    planner.plan(c.start, c.subject, c.wanted, out);
+    faster += out.limit_scale > 1.0;
+    ++n;
+  });
+  state.counters["faster"] = n ? double(faster) / double(n) : 0.0;
+}
+BENCHMARK(BM_EscapeRunnerFramesEmergency);
 void BM_EscapeRunnerFramesReference(benchmark::State& state) {
   const auto& frames = runner_frames();
   if (frames.empty()) {

@@ -88,6 +88,8 @@ int main() {
     ACT_CHECK_THROWS(apps::find_clip("x_02", dir), std::runtime_error, "nor in ACT_MOCAP_DIR=" + dir.string());
     ACT_CHECK(apps::clip_set("synthetic", {}).size() == 2);
     ACT_CHECK_THROWS(apps::clip_set("slow", {}), std::runtime_error, "set ACT_MOCAP_DIR");
+    ACT_CHECK_THROWS(apps::clip_set("heldout", {}), std::runtime_error, "set ACT_MOCAP_DIR");
+    ACT_CHECK_THROWS(apps::clip_set("tuned", {}), std::runtime_error, "slow, fast, heldout or synthetic");
     ACT_CHECK(apps::clips_in(dir).size() == 1);
     std::ofstream(dir / "y_02.c3d") << "not read here";
     ACT_CHECK(apps::find_clip("y_02", dir).file == dir / "y_02.c3d");

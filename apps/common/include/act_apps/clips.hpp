@@ -84,7 +84,7 @@ inline CLI::Validator clip_exists() {
 }
 
 /// The names of the clip sets clip_set() knows.
-inline std::vector<std::string> clip_set_names() { return {"slow", "fast", "synthetic"}; }
+inline std::vector<std::string> clip_set_names() { return {"slow", "fast", "heldout", "synthetic"}; }
 
 /// The clips of a named set; the CMU sets are looked up in `dir` (default $ACT_MOCAP_DIR).
 inline std::vector<ClipSource> clip_set(const std::string& set, const std::filesystem::path& dir = mocap_dir()) {
@@ -92,15 +92,16 @@ inline std::vector<ClipSource> clip_set(const std::string& set, const std::files
   if (set == "synthetic") {
     out.push_back(synthetic_source(mocap::SyntheticMotion::walker));
     out.push_back(synthetic_source(mocap::SyntheticMotion::dancer));
-  } else if (set == "slow" || set == "fast") {
+  } else if (set == "slow" || set == "fast" || set == "heldout") {
     if (dir.empty()) throw std::runtime_error("set '" + set + "' is CMU clips: set ACT_MOCAP_DIR to their directory");
     const auto add = [&](const auto& names) {
       for (std::string_view n : names) out.push_back(find_clip(std::string(n), dir));
     };
     if (set == "slow") add(mocap::kSlowClips);
-    else add(mocap::kFastClips);
+    else if (set == "fast") add(mocap::kFastClips);
+    else add(mocap::kHeldOutClips);
   } else {
-    throw std::runtime_error("unknown clip set '" + set + "' (slow, fast or synthetic)");
+    throw std::runtime_error("unknown clip set '" + set + "' (slow, fast, heldout or synthetic)");
   }
   return out;
 }
