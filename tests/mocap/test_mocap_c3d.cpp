@@ -4,9 +4,12 @@
 // - the CMU files: 135_02 (subject 135, whose AMC 135_06 is shared) gives the same shank,
 //   upper arm and head-above-hip as the AMC within 3 cm (the markers sit on the skin, the
 //   AMC's joints on a fitted skeleton: measured 0.3-0.7 cm); both load through load_clip;
-// - bad files: truncations, a wrong key or processor byte, counts that disagree, a missing
-//   label, a non-finite seen point, limits, random garbling: a ParseError naming the file
-//   and the byte, never a crash; an unseen marker makes only its joints invalid.
+// - frame counts as c3d.org says to read them (a 0-based header, POINT:FRAMES as a real and
+//   POINT:LONG_FRAMES past 65535 frames);
+// - bad files: truncations, a wrong key or processor byte, counts that disagree, overlapping
+//   or backward parameter records, a missing label, a non-finite seen point, limits, random
+//   garbling: a ParseError naming the file and the byte, never a crash; an unseen marker
+//   (residual -1, -0 or >= 32768, or at the origin) makes only its joints invalid.
 #include <act/mocap/c3d.hpp>
 #include <act/mocap/c3d_markers.hpp>
 #include <act/mocap/clip_stats.hpp>
@@ -40,12 +43,19 @@ struct C3dSpec {
   std::vector<std::string> labels;
   std::vector<std::vector<Eigen::Vector3f>> frames;  // frames x points
   std::vector<std::vector<bool>> seen;               // empty = all seen
+  float unseen_residual = -1;                        // the residual word of an unseen point (reals)
   int analog_words = 0;
+  unsigned first = 1;                                // the header's first frame
+  unsigned header_last = 0;                          // the header's last frame (0: first + frames - 1)
+  struct Param { std::string name; int type; std::vector<int> dims; std::string data; };
+  std::vector<Param> extra;                          // more POINT parameters, after LABELS
 };
 
 struct Writer {
+  explicit Writer(C3dProcessor p) : proc(p) {}
   C3dProcessor proc;
   std::string out;
+  std::vector<std::pair<std::string, std::size_t>> offset_word;  // each parameter's offset word
   void u8(unsigned v) { out.push_back(static_cast<char>(v & 0xff)); }
   void u16(unsigned v) {
     if (proc == C3dProcessor::mips) { u8(v >> 8); u8(v); }
@@ -62,8 +72,17 @@ struct Writer {
   void pad_to(std::size_t n) { out.resize(n, '\0'); }
 };
 
+std::vector<std::pair<std::string, std::size_t>> last_offsets;  // of the last file written
+
+/// Where the offset word of parameter `name` is in the last file written.
+std::size_t offset_word_of(const std::string& name) {
+  for (const auto& o : last_offsets)
+    if (o.first == name) return o.second;
+  std::abort();
+}
+
 std::string write_c3d(const C3dSpec& s) {
-  Writer w{s.proc, {}};
+  Writer w(s.proc);
   const unsigned points = static_cast<unsigned>(s.labels.size());
   const unsigned frames = static_cast<unsigned>(s.frames.size());
   // Header block.
@@ -71,8 +90,8 @@ std::string write_c3d(const C3dSpec& s) {
   w.u8(0x50);
   w.u16(points);
   w.u16(static_cast<unsigned>(s.analog_words));
-  w.u16(1);
-  w.u16(frames);
+  w.u16(s.first);
+  w.u16(s.header_last != 0 ? s.header_last : s.first + frames - 1);
   w.u16(0);
   w.real(s.real ? -s.scale : s.scale);
   w.u16(3);
@@ -95,6 +114,7 @@ std::string write_c3d(const C3dSpec& s) {
     w.u8(static_cast<unsigned>(name.size()));
     w.u8(static_cast<unsigned>(id));
     w.out += name;
+    w.offset_word.emplace_back(name, w.out.size());
     w.u16(static_cast<unsigned>(2 + 2 + dims.size() + data.size() + 1));
     w.u8(static_cast<unsigned>(type));
     w.u8(static_cast<unsigned>(dims.size()));
@@ -102,8 +122,8 @@ std::string write_c3d(const C3dSpec& s) {
     w.out += data;
     w.u8(0);
   };
-  auto u16_bytes = [&](unsigned v) { Writer t{s.proc, {}}; t.u16(v); return t.out; };
-  auto real_bytes = [&](float v) { Writer t{s.proc, {}}; t.real(v); return t.out; };
+  auto u16_bytes = [&](unsigned v) { Writer t(s.proc); t.u16(v); return t.out; };
+  auto real_bytes = [&](float v) { Writer t(s.proc); t.real(v); return t.out; };
   group(1, "POINT");
   param(1, "USED", 2, {}, u16_bytes(points));
   param(1, "RATE", 4, {}, real_bytes(s.rate));
@@ -111,8 +131,10 @@ std::string write_c3d(const C3dSpec& s) {
   std::string labels;
   for (const auto& l : s.labels) labels += (l + std::string(8, ' ')).substr(0, 8);
   param(1, "LABELS", -1, {8, static_cast<int>(points)}, labels);
+  for (const auto& e : s.extra) param(1, e.name, e.type, e.dims, e.data);
   w.u8(0);
   w.u8(0);
+  if (w.out.size() > 1024) std::abort();  // the test writer has one parameter block
   w.pad_to(1024);
   // Data.
   for (unsigned f = 0; f < frames; ++f) {
@@ -121,7 +143,7 @@ std::string write_c3d(const C3dSpec& s) {
       const Eigen::Vector3f& p = s.frames[f][m];
       if (s.real) {
         for (int k = 0; k < 3; ++k) w.real(p[k]);
-        w.real(seen ? 0.0f : -1.0f);
+        w.real(seen ? 0.0f : s.unseen_residual);
       } else {
         for (int k = 0; k < 3; ++k) w.u16(static_cast<unsigned>(static_cast<std::int16_t>(std::lround(p[k] / s.scale))));
         w.u16(seen ? 0u : 0xffffu);
@@ -130,6 +152,7 @@ std::string write_c3d(const C3dSpec& s) {
     for (int a = 0; a < s.analog_words; ++a) s.real ? w.real(7.0f) : w.u16(7);
   }
   w.pad_to((w.out.size() + 511) / 512 * 512);
+  last_offsets = w.offset_word;
   return w.out;
 }
 
@@ -194,6 +217,10 @@ int main() {
     ACT_CHECK(d2.real(0) == -2.5f);
     ACT_CHECK(b.real(0) == 1.0f);
     ACT_CHECK(b.u16(0) == 0x3f80);
+    const char dec_big[] = {char(0x80), char(0x7f), 0, 0};  // VAX F exponent 255: 2^126, not infinity
+    m::detail::C3dBytes d3(std::string_view(dec_big, 4), src);
+    d3.set_processor(C3dProcessor::dec);
+    ACT_CHECK(d3.real(0) == std::ldexp(1.0f, 126));
   }
   // ---- written files read back, every processor and both point formats ----
   for (const C3dProcessor proc : {C3dProcessor::intel, C3dProcessor::dec, C3dProcessor::mips}) {
@@ -279,13 +306,65 @@ int main() {
       s.units = "ft";
       ACT_CHECK_THROWS(m::parse_c3d(write_c3d(s), "t.c3d"), act::ParseError, "POINT:UNITS 'ft'");
     }
+    {  // frame counts: a 0-based header; POINT:FRAMES as a real, and LONG_FRAMES, past 65535
+      C3dSpec s = cmu_like(20);
+      s.first = 0;
+      ACT_CHECK(m::parse_c3d(write_c3d(s), "t.c3d").frames == 20);
+      C3dSpec big;
+      big.labels = {"A", "B"};
+      big.frames.assign(70000, std::vector<Eigen::Vector3f>(2, Eigen::Vector3f(1, 2, 3)));
+      big.header_last = 65535;  // a 16-bit header cannot say more
+      Writer t(C3dProcessor::intel);
+      t.real(70000.0f);
+      big.extra.push_back({"FRAMES", 4, {}, t.out});
+      ACT_CHECK(m::parse_c3d(write_c3d(big), "big.c3d").frames == 70000);
+      Writer u(C3dProcessor::intel);
+      u.u16(65535);
+      big.extra[0] = {"FRAMES", 2, {}, u.out};
+      big.extra.push_back({"LONG_FRAMES", 4, {}, t.out});
+      ACT_CHECK(m::parse_c3d(write_c3d(big), "big.c3d").frames == 70000);
+      big.extra.pop_back();  // FRAMES at 65535 and nothing longer: 65535 frames (the data has more)
+      ACT_CHECK(m::parse_c3d(write_c3d(big), "big.c3d").frames == 65535);
+      Writer v(C3dProcessor::intel);
+      v.real(80000.0f);
+      big.extra = {{"FRAMES", 4, {}, v.out}};
+      ACT_CHECK_THROWS(m::parse_c3d(write_c3d(big), "big.c3d"), act::ParseError, "the data section needs 80000 frames");
+    }
+    {  // records may not overlap (a file cannot multiply its size), nor point backwards
+      std::string b = write_c3d(cmu_like(5));
+      const std::size_t at = offset_word_of("LABELS");
+      b[at] = 10;  // LABELS's data (192 bytes) now runs into the next record
+      b[at + 1] = 0;
+      ACT_CHECK_THROWS(m::parse_c3d(b, "t.c3d"), act::ParseError, "parameter LABELS: 192 data bytes run past its record");
+      b[at] = static_cast<char>(0xf0);
+      b[at + 1] = static_cast<char>(0xff);
+      ACT_CHECK_THROWS(m::parse_c3d(b, "t.c3d"), act::ParseError, "byte " + std::to_string(at) + ": parameter record offset -16 points backwards");
+      b[at] = static_cast<char>(0xf0);
+      b[at + 1] = 0x7f;
+      ACT_CHECK_THROWS(m::parse_c3d(b, "t.c3d"), act::ParseError, "runs past the parameter section");
+    }
+    {  // unseen points: a residual of -0, 40000 (negative as a 16-bit integer), zeros at the origin
+      for (const float r : {-0.0f, 40000.0f}) {
+        C3dSpec s = cmu_like(5);
+        s.seen.assign(5, std::vector<bool>(s.labels.size(), true));
+        s.seen[2][3] = false;
+        s.unseen_residual = r;
+        const m::C3dFile f = m::parse_c3d(write_c3d(s), "t.c3d");
+        ACT_CHECK(!f.is_valid(2, 3) && f.is_valid(2, 2));
+      }
+      C3dSpec s = cmu_like(5);
+      s.frames[1][7] = Eigen::Vector3f::Zero();
+      ACT_CHECK(!m::parse_c3d(write_c3d(s), "t.c3d").is_valid(1, 7));
+      s.units = std::string("\0mm ", 4);  // fixed-width strings padded with NULs or blanks
+      ACT_CHECK(m::parse_c3d(write_c3d(s), "t.c3d").metres_per_unit == 1e-3);
+    }
     // Random garbling of the header and parameter blocks: a result or a ParseError, nothing else.
     std::mt19937 rng(5);
     int parsed = 0, refused = 0;
     for (int t = 0; t < 3000; ++t) {
       std::string b = good;
       const int flips = 1 + int(rng() % 6);
-      for (int k = 0; k < flips; ++k) b[rng() % 1024] = static_cast<char>(rng() & 0xff);
+      for (int k = 0; k < flips; ++k) b[rng() % (k == 0 ? b.size() : 1024)] = static_cast<char>(rng() & 0xff);
       if (rng() % 4 == 0) b.resize(rng() % b.size());
       try {
         const m::C3dFile f = m::parse_c3d(b, "g.c3d");

@@ -7,12 +7,17 @@
 // stored as the processor that wrote the file did (the parameter section's fourth byte):
 // Intel (little-endian IEEE), DEC (little-endian words, VAX F-floating reals) or MIPS
 // (big-endian IEEE). Points are 16-bit integers times POINT:SCALE when the scale is > 0,
-// reals when it is < 0; a point whose residual word is negative is not valid in that frame
-// (the marker was not seen). Analog data is skipped: act reads only the markers.
+// reals when it is < 0; a point whose residual word is negative (as a 16-bit integer) or
+// that sits at exactly the origin is not valid in that frame (the marker was not seen). The
+// frame count is POINT:FRAMES, POINT:LONG_FRAMES, TRIAL's fields or the header's range, in
+// c3d.org's order. Analog data is skipped: act reads only the markers.
 //
 // Everything is checked before it is used, against the file's size and MocapLimits: a
 // malformed file is a ParseError that names the file and the byte offset (C3D has no
-// lines; `line()` is 0), never a crash or an allocation the file decides.
+// lines; `line()` is 0), never a crash or an allocation the file decides (a parameter record
+// must hold its own data: records cannot overlap to multiply the file's size).
+// Reviewed against c3d.org's user guide and the ezc3d / py-c3d / BTK readers' handling of the
+// same details (0-based headers, long frame counts, real residuals, VAX exponent 255).
 // The 13-joint map of CMU's marker set is act/mocap/c3d_markers.hpp.
 #pragma once
 
@@ -125,14 +130,17 @@ class C3dBytes {
     if (proc_ == C3dProcessor::mips) w = (b0 << 24) | (b1 << 16) | (b2 << 8) | b3;
     else if (proc_ == C3dProcessor::intel) w = (b3 << 24) | (b2 << 16) | (b1 << 8) | b0;
     else w = (b1 << 24) | (b0 << 16) | (b3 << 8) | b2;  // VAX F: the two 16-bit words swapped
+    if (proc_ == C3dProcessor::dec) {
+      // VAX F: sign, 8-bit exponent with bias 128, 23-bit fraction of a mantissa 0.1f in
+      // [0.5, 1) (the IEEE layout, bias 129 for 1.f); exponent 0 is zero (or reserved), 255 a
+      // valid exponent (not infinity), no denormals.
+      const int e = int((w >> 23) & 0xffu);
+      if (e == 0) return 0.0f;
+      const float m = std::ldexp(float(w & 0x7fffffu) / float(1u << 23) + 1.0f, e - 129);
+      return (w >> 31) != 0 ? -m : m;
+    }
     float f;
     std::memcpy(&f, &w, sizeof f);
-    if (proc_ == C3dProcessor::dec) {
-      // VAX F has the IEEE layout with an exponent bias of 129 and no denormals: exponent 0
-      // is zero (or reserved), anything else is the IEEE value / 4.
-      if (((w >> 23) & 0xffu) == 0) return 0.0f;
-      f /= 4.0f;
-    }
     return f;
   }
   std::string_view text(std::size_t at, std::size_t n) const { return b_.substr(at, n); }
@@ -149,10 +157,12 @@ inline std::string c3d_upper(std::string_view s) {
   return o;
 }
 
+/// Blanks and NULs (both pad fixed-width C3D strings) removed from both ends.
 inline std::string c3d_trim(std::string_view s) {
-  const auto a = s.find_first_not_of(" \t\r\n");
+  constexpr std::string_view pad(" \t\r\n\0", 5);
+  const auto a = s.find_first_not_of(pad);
   if (a == std::string_view::npos) return {};
-  const auto e = s.find_last_not_of(std::string_view(" \t\r\n\0", 5));
+  const auto e = s.find_last_not_of(pad);
   return std::string(s.substr(a, e - a + 1));
 }
 
@@ -173,36 +183,41 @@ inline std::vector<C3dParameter> read_c3d_parameters(const C3dBytes& in, std::si
     if (at + 4 + len > end) in.fail(at, "parameter record runs past the parameter section");
     const std::string name = c3d_upper(in.text(at + 2, len));
     const std::size_t off_at = at + 2 + len;
-    const std::size_t next_off = in.u16(off_at);  // from the offset word itself; 0: the last record
+    const int next_off = in.i16(off_at);  // signed, from the offset word itself; 0: the last record
+    if (next_off < 0) in.fail(off_at, "parameter record offset " + std::to_string(next_off) + " points backwards");
+    // The record ends where the next one starts (or at the section's end): nothing it holds
+    // may reach into another record, so a file cannot make records overlap to multiply its size.
+    const std::size_t rec_end = next_off == 0 ? end : off_at + std::size_t(next_off);
+    if (rec_end > end) in.fail(off_at, "parameter record offset " + std::to_string(next_off) + " runs past the parameter section");
     std::size_t p = off_at + 2;
     if (id < 0) {
       groups.emplace_back(-id, name);
     } else {
       C3dParameter par;
       par.name = name;
-      in.need(p, 2, "a parameter's type");
+      if (p + 2 > rec_end) in.fail(p, "parameter " + name + ": record too short for its type");
       par.type = in.i8(p);
       const std::size_t nd = in.u8(p + 1);
       if (!(par.type == -1 || par.type == 1 || par.type == 2 || par.type == 4))
         in.fail(p, "parameter " + name + ": type " + std::to_string(par.type) + " (expected -1, 1, 2 or 4)");
       p += 2;
-      in.need(p, nd, "a parameter's dimensions");
+      if (p + nd > rec_end) in.fail(p, "parameter " + name + ": record too short for its dimensions");
       std::size_t count = 1;
       for (std::size_t d = 0; d < nd; ++d) {
         par.dims.push_back(in.u8(p + d));
         count *= in.u8(p + d);  // at most 255^7 in principle: checked against the section below
-        if (count > end) in.fail(p, "parameter " + name + ": dimensions exceed the parameter section");
+        if (count > rec_end) in.fail(p, "parameter " + name + ": dimensions exceed its record");
       }
       p += nd;
       const std::size_t bytes = count * static_cast<std::size_t>(std::abs(par.type));
-      if (p + bytes > end) in.fail(p, "parameter " + name + ": " + std::to_string(bytes) + " data bytes run past the parameter section");
+      if (p + bytes > rec_end)
+        in.fail(p, "parameter " + name + ": " + std::to_string(bytes) + " data bytes run past its record");
       par.data = std::string(in.text(p, bytes));
       params.push_back(std::move(par));
       param_group.push_back(id);
     }
     if (next_off == 0) break;
-    if (off_at + next_off <= at) in.fail(off_at, "parameter record offset points backwards");
-    at = off_at + next_off;
+    at = rec_end;
   }
   for (std::size_t i = 0; i < params.size(); ++i)
     for (const auto& g : groups)
@@ -214,6 +229,7 @@ inline std::vector<C3dParameter> read_c3d_parameters(const C3dBytes& in, std::si
 
 /// Parses a C3D file held in `bytes`. `source` names it in errors. See the file comment.
 inline C3dFile parse_c3d(std::string_view bytes, const std::string& source, const MocapLimits& limits = {}) {
+  limits.validate();
   detail::C3dBytes in(bytes, source);
   in.need(0, 512, "the header block");
   const std::size_t param_block = in.u8(0);
@@ -235,42 +251,54 @@ inline C3dFile parse_c3d(std::string_view bytes, const std::string& source, cons
   f.rate_hz = in.real(20);
   f.parameters = detail::read_c3d_parameters(in, pstart, std::max<std::size_t>(1, in.u8(pstart + 2)));
 
-  auto int_param = [&](const char* g, const char* n, long& out) {
-    const C3dParameter* p = f.find(g, n);
-    if (p == nullptr || p->data.empty()) return false;
-    detail::C3dBytes pb(p->data, source);
-    pb.set_processor(f.processor);
-    if (p->type == 2 && p->data.size() >= 2) out = pb.u16(0);  // unsigned: counts up to 65535
-    else if (p->type == 4 && p->data.size() >= 4) out = std::lround(pb.real(0));
-    else if (p->type == 1) out = pb.u8(0);
-    else return false;
-    return true;
+  // A parameter's bytes, read in the file's byte order.
+  auto param_bytes = [&](const C3dParameter& p) {
+    detail::C3dBytes b(p.data, source);
+    b.set_processor(f.processor);
+    return b;
   };
-  long v = 0;
-  if (int_param("POINT", "USED", v) && std::size_t(v) != points)
-    in.fail(2, "header says " + std::to_string(points) + " points, POINT:USED " + std::to_string(v));
-  if (int_param("POINT", "DATA_START", v) && data_block == 0) data_block = std::size_t(v);
-  if (const C3dParameter* r = f.find("POINT", "RATE"); r != nullptr && r->type == 4 && r->data.size() >= 4) {
-    detail::C3dBytes pb(r->data, source);
-    pb.set_processor(f.processor);
-    f.rate_hz = pb.real(0);
-  }
+  // A count (POINT:USED, FRAMES, DATA_START, ...): an unsigned word, a real (how counts of
+  // 65535 and more are stored) or a byte; false when absent, not a count or out of range.
+  auto count_param = [&](const char* g, const char* n, double& out) {
+    const C3dParameter* p = f.find(g, n);
+    if (p == nullptr) return false;
+    const detail::C3dBytes b = param_bytes(*p);
+    if (p->type == 2 && p->data.size() >= 2) out = b.u16(0);
+    else if (p->type == 4 && p->data.size() >= 4) out = std::floor(double(b.real(0)) + 0.5);
+    else if (p->type == 1 && !p->data.empty()) out = b.u8(0);
+    else return false;
+    return out >= 0 && out <= 4294967295.0;  // NaN fails too
+  };
+  double v = 0;
+  if (count_param("POINT", "USED", v) && v != double(points))
+    in.fail(2, "header says " + std::to_string(points) + " points, POINT:USED " + std::to_string(std::size_t(v)));
+  if (data_block == 0 && count_param("POINT", "DATA_START", v) && v <= 65535) data_block = std::size_t(v);
+  if (const C3dParameter* r = f.find("POINT", "RATE"); r != nullptr && r->type == 4 && r->data.size() >= 4)
+    f.rate_hz = param_bytes(*r).real(0);
   if (!(f.rate_hz >= kMinClipRateHz && f.rate_hz <= kMaxClipRateHz))
     in.fail(20, "frame rate " + std::to_string(f.rate_hz) + " Hz (expected 1 to 10000)");
   if (!std::isfinite(scale) || scale == 0) in.fail(12, "POINT scale " + std::to_string(scale) + " (expected finite, non-zero)");
   f.real_data = scale < 0;
 
-  // Frames: the header's 16-bit range, or TRIAL:ACTUAL_START/END_FIELD (two words: low,
-  // high) when present, which is how files of more than 65535 frames say it.
-  std::size_t nframes = last >= first && first > 0 ? last - first + 1 : 0;
+  // Frames (c3d.org, "Reading the frame count"): POINT:FRAMES, a word or, from 65535 frames on,
+  // a real; at 65535 as a word, POINT:LONG_FRAMES or TRIAL:ACTUAL_START/END_FIELD (two words:
+  // low, high; Vicon's); without any of them the header's range (1-based; some writers count
+  // from 0). The data section must hold them all (checked below).
+  std::size_t nframes = last >= first ? last - first + 1 : 0;
+  std::size_t trial = 0;
   if (const C3dParameter* s = f.find("TRIAL", "ACTUAL_START_FIELD"), *e = f.find("TRIAL", "ACTUAL_END_FIELD");
       s != nullptr && e != nullptr && s->type == 2 && e->type == 2 && s->data.size() >= 4 && e->data.size() >= 4) {
-    detail::C3dBytes sb(s->data, source), eb(e->data, source);
-    sb.set_processor(f.processor);
-    eb.set_processor(f.processor);
+    const detail::C3dBytes sb = param_bytes(*s), eb = param_bytes(*e);
     const std::size_t a = sb.u16(0) + (std::size_t(sb.u16(2)) << 16), z = eb.u16(0) + (std::size_t(eb.u16(2)) << 16);
-    if (z >= a && a > 0) nframes = z - a + 1;
+    if (z >= a) trial = z - a + 1;
   }
+  double pf = 0, lf = 0;
+  const bool frames_param = count_param("POINT", "FRAMES", pf) && pf >= 1;
+  const C3dParameter* fp = f.find("POINT", "FRAMES");
+  if (frames_param && !(fp->type == 2 && pf == 65535)) nframes = std::size_t(pf);
+  else if (count_param("POINT", "LONG_FRAMES", lf) && lf >= 1) nframes = std::size_t(lf);
+  else if (trial > 0) nframes = trial;
+  else if (frames_param) nframes = std::size_t(pf);
   if (nframes == 0) in.fail(6, "no frames (first " + std::to_string(first) + ", last " + std::to_string(last) + ")");
   if (points == 0) in.fail(2, "no 3D points");
   if (nframes > limits.max_frames)
@@ -290,7 +318,7 @@ inline C3dFile parse_c3d(std::string_view bytes, const std::string& source, cons
   }
   for (int k = 1; f.labels.size() < points; ++k) {
     const C3dParameter* l = f.find("POINT", k == 1 ? std::string("LABELS") : "LABELS" + std::to_string(k));
-    if (l == nullptr || l->type != -1 || l->dims.empty() || l->dims[0] == 0) break;
+    if (l == nullptr || l->type != -1 || l->dims.empty() || l->dims[0] == 0 || l->data.size() < std::size_t(l->dims[0])) break;
     const std::size_t w = std::size_t(l->dims[0]);
     for (std::size_t i = 0; i + w <= l->data.size() && f.labels.size() < points; i += w)
       f.labels.push_back(detail::c3d_trim(std::string_view(l->data).substr(i, w)));
@@ -320,7 +348,10 @@ inline C3dFile parse_c3d(std::string_view bytes, const std::string& source, cons
         for (int k = 0; k < 3; ++k) c[k] = float(in.i16(at + std::size_t(k) * 2) * s);
         residual = in.i16(at + 6);
       }
-      const bool seen = residual >= 0;  // negative (or NaN): not seen in this frame
+      // Not seen: the residual word negative as a 16-bit integer (a real is converted first:
+      // -1, -0, 32768 and above, NaN), or the point at exactly (0, 0, 0), the spec's other mark.
+      const bool seen = residual >= 0 && !std::signbit(residual) && residual < 32768 &&
+                        !(c[0] == 0.0f && c[1] == 0.0f && c[2] == 0.0f);
       if (seen && !(std::isfinite(c[0]) && std::isfinite(c[1]) && std::isfinite(c[2]) &&
                     std::fabs(c[0]) * f.metres_per_unit <= limits.max_position_m &&
                     std::fabs(c[1]) * f.metres_per_unit <= limits.max_position_m &&
