@@ -24,6 +24,7 @@
 #include <act/core/error.hpp>
 #include <act/core/text_file.hpp>
 #include <act/mocap/limits.hpp>
+#include <act/mocap/text_reader.hpp>
 
 #include <Eigen/Core>
 
@@ -65,7 +66,7 @@ struct C3dFile {
   std::vector<std::string> labels;     ///< one per point, blanks trimmed ("" when the file has none)
   std::vector<C3dParameter> parameters;
   std::vector<float> xyz;              ///< frames x points x 3, file units (scale applied)
-  std::vector<std::uint8_t> valid;     ///< frames x points: 1 when the residual word says seen
+  std::vector<std::uint8_t> valid;     ///< frames x points: 1 when the point was seen (see the file comment)
 
   std::size_t points() const noexcept { return labels.size(); }
   Eigen::Vector3d point(std::size_t frame, std::size_t marker) const {
@@ -76,7 +77,7 @@ struct C3dFile {
   /// The parameter GROUP:NAME (case-insensitive), nullptr when the file has none.
   const C3dParameter* find(std::string_view group, std::string_view name) const {
     for (const C3dParameter& p : parameters)
-      if (equal_ci(p.group, group) && equal_ci(p.name, name)) return &p;
+      if (iequals(p.group, group) && iequals(p.name, name)) return &p;
     return nullptr;
   }
   /// Index of the point whose label is `name` after any subject prefix ("male:LFHD" is
@@ -86,16 +87,9 @@ struct C3dFile {
       std::string_view l = labels[i];
       const auto colon = l.rfind(':');
       if (colon != std::string_view::npos) l.remove_prefix(colon + 1);
-      if (equal_ci(l, name)) return i;
+      if (iequals(l, name)) return i;
     }
     return labels.size();
-  }
-
-  static bool equal_ci(std::string_view a, std::string_view b) noexcept {
-    if (a.size() != b.size()) return false;
-    for (std::size_t i = 0; i < a.size(); ++i)
-      if (std::toupper(static_cast<unsigned char>(a[i])) != std::toupper(static_cast<unsigned char>(b[i]))) return false;
-    return true;
   }
 };
 

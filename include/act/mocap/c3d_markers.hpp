@@ -107,6 +107,12 @@ inline SkeletonSequence<double> c3d_to_sequence(const C3dFile& f, const std::str
   seq.frames.reserve(f.frames);
   std::array<V, d::kC3dMarkers> p;
   std::array<bool, d::kC3dMarkers> ok{};
+  auto unit = [](const V& v, V& out) {  // false for a (near) zero vector: the markers coincide
+    const double n = v.norm();
+    if (!(n > 1e-6)) return false;
+    out = v / n;
+    return true;
+  };
   for (std::size_t fr = 0; fr < f.frames; ++fr) {
     for (int m = 0; m < d::kC3dMarkers; ++m) {
       const std::size_t i = idx[std::size_t(m)];
@@ -121,12 +127,6 @@ inline SkeletonSequence<double> c3d_to_sequence(const C3dFile& f, const std::str
     };
     auto P = [&](int m) -> const V& { return p[std::size_t(m)]; };
     SkeletonFrame<double> s;
-    auto unit = [](const V& v, V& out) {
-      const double n = v.norm();
-      if (!(n > 1e-6)) return false;
-      out = v / n;
-      return true;
-    };
     if (all({d::lfhd, d::rfhd, d::lbhd, d::rbhd})) {
       const V centre = (P(d::lfhd) + P(d::rfhd) + P(d::lbhd) + P(d::rbhd)) / 4;
       V fwd, right, up;
