@@ -9,6 +9,10 @@ if(ACT_BUILD_TESTS)
     add_test(NAME act_mocap_summary COMMAND act_mocap 02_01.amc --csv ${CMAKE_CURRENT_BINARY_DIR}/02_01_25hz.csv --rate 25)
     set_tests_properties(act_mocap_summary PROPERTIES LABELS "mocap;app" ENVIRONMENT "ACT_MOCAP_DIR=${ACT_MOCAP_DIR}"
       PASS_REGULAR_EXPRESSION "frames +343\n.*stature +1\\.[4-9][0-9]* m.*never valid +none\n.*\\(72 rows at 25 Hz")
+    # A C3D file of CMU's markers, mapped to the 13 joints (act/mocap/c3d_markers.hpp).
+    add_test(NAME act_mocap_c3d COMMAND act_mocap 85_02)
+    set_tests_properties(act_mocap_c3d PROPERTIES LABELS "mocap;app" ENVIRONMENT "ACT_MOCAP_DIR=${ACT_MOCAP_DIR}"
+      PASS_REGULAR_EXPRESSION "85_02[.]c3d\nformat +C3D\nframes +810\n.*stature +1\.[4-9][0-9]* m.*never valid +none")
   endif()
   # A missing clip is an error naming the file, not a crash.
   add_test(NAME act_mocap_missing_clip COMMAND act_mocap ${CMAKE_CURRENT_BINARY_DIR}/no_such_clip.bvh)

@@ -42,6 +42,12 @@ if(ACT_BUILD_TESTS AND ACT_MOCAP_DIR)
             -DCLIPS=02_01 -DSET=clip -DOUT=${CMAKE_CURRENT_BINARY_DIR}/smoke -P ${CMAKE_CURRENT_SOURCE_DIR}/smoke_test.cmake)
   set_tests_properties(act_sim_smoke PROPERTIES LABELS "mocap;app" TIMEOUT 300)
 endif()
+# The held-out set: the four shared clips in neither set (a BVH, an AMC, two C3D files of markers).
+if(ACT_BUILD_TESTS AND ACT_MOCAP_DIR)
+  add_test(NAME act_sim_heldout COMMAND act_sim --set heldout --systems act --no-plots --out ${CMAKE_CURRENT_BINARY_DIR}/heldout)
+  set_tests_properties(act_sim_heldout PROPERTIES LABELS "mocap;app" TIMEOUT 300 ENVIRONMENT "ACT_MOCAP_DIR=${ACT_MOCAP_DIR}"
+    PASS_REGULAR_EXPRESSION "\n131_01 +act +207 [^\n]*\nbackflip +act +52 [^\n]*\n135_02 +act +1084 [^\n]*\n85_02 +act +169 ")
+endif()
 # Rendered perception (the stereo pair rendered and run through the pipeline): deterministic,
 # on the synthetic walker without data; and with a network given (--model: the tiny ONNX net
 # of the perception tests, OpenPose's output layout) the OpenPose decoder replaces the
